@@ -81,7 +81,7 @@ class Parameter:
     a message naming the block, the parameter, the value and the bound.
     """
 
-    def __init__(self, default: Any = None, unit: str = "", low: float | None = None,
+    def __init__(self, default: Any = None, unit: str | None = None, low: float | None = None,
                  high: float | None = None, low_open: bool = False, high_open: bool = False,
                  doc: str = ""):
         self.default, self.unit, self.doc = default, unit, doc

@@ -186,7 +186,7 @@ class KinematicDisturbance(Block):
     (amplitude 0.01, f = 1 rad/s in the thesis).  Continuous and stateless,
     evaluated at every solver stage; add it to the commanded U with a Sum."""
 
-    amplitude = Parameter(0.01, "", doc="disturbance amplitude [m/s and rad/s]")
+    amplitude = Parameter(0.01, None, doc="disturbance amplitude [m/s and rad/s]")
     frequency = Parameter(1.0, "rad/s", doc="angular frequency")
     outputs = (Port("Delta", 2, VELOCITY, "input disturbance [delta_v, delta_w]", depends_on=()),)
 

@@ -101,7 +101,7 @@ class IntegralSlidingTorque(Block):
     surface ``S`` and the switching gain in use ``K`` (per channel).
     """
 
-    alpha = Parameter(1.0, "", low=0.0, high=1.0, low_open=True)
+    alpha = Parameter(1.0, None, low=0.0, high=1.0, low_open=True)
     lam = Parameter(5e-2, "1/s", low=0.0)
     inputs = (Port("U", 2, VELOCITY, "follower velocities [v, w]"),
               Port("U_c", 2, VELOCITY, "kinematic command [v_c, w_c]"),

@@ -19,9 +19,9 @@ Q0 = (0.5, -0.5, 0.0)
 
 
 def unicycle_diagram():
-    from blocks.kinematic import TrackingLaw
-    from blocks.robots import Unicycle
-    from blocks.trajectories import Circle
+    from blocks.robots.tracking import TrackingLaw
+    from blocks.robots.unicycle import Unicycle
+    from blocks.robots.trajectories import Circle
 
     from .graph import Diagram
 

@@ -39,7 +39,7 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    from blocks.plants import PLANTS
+    from blocks.robots.models import PLANTS
 
     if args.command == "list":
         for name in sorted(PLANTS):

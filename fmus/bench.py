@@ -22,8 +22,8 @@ T, DT = 20.0, 1e-3
 
 def _diagram(plant):
     from blocks import Demux
-    from blocks.kinematic import TrackingLaw
-    from blocks.trajectories import Circle
+    from blocks.robots.tracking import TrackingLaw
+    from blocks.robots.trajectories import Circle
     from diagrams import Diagram
 
     d = Diagram("unicycle tracking")
@@ -41,8 +41,8 @@ def _diagram(plant):
 
 
 def run(t_end: float = T) -> list[tuple]:
-    from blocks.plant_block import PlantBlock
-    from blocks.plants import unicycle
+    from blocks.symbolic import PlantBlock
+    from blocks.robots.models import unicycle
     from diagrams import simulate
 
     from .exporter import export_fmu

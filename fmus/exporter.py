@@ -63,7 +63,7 @@ def _resolve_plant(plant: SymbolicPlant | str) -> SymbolicPlant:
     if isinstance(plant, SymbolicPlant):
         return plant
     if isinstance(plant, str):
-        from blocks.plants import PLANTS
+        from blocks.robots.models import PLANTS
 
         if plant not in PLANTS:
             raise ValueError(f"unknown plant {plant!r}; exportable plants: {', '.join(sorted(PLANTS))}")
@@ -129,9 +129,9 @@ def base_units(unit: str) -> dict[str, int]:
     return {k: exponents[k] for k in _BASE_ORDER if exponents.get(k)}
 
 
-def derivative_unit(unit: str) -> str:
+def derivative_unit(unit: str | None) -> str:
     """Unit of d/dt of a quantity in ``unit``: "m" -> "m/s", "m/s" -> "m/s2"."""
-    if unit == "1":
+    if unit is None or unit == "1":
         return "1/s"
     numerator, slash, denominator = unit.partition("/")
     if not slash:
@@ -205,7 +205,7 @@ def _layout(plant: SymbolicPlant, has_cs: bool, internal_step: float) -> _Layout
                         "ceil(H/rk4_step) equal substeps that end exactly on the communication point",
                         1e-12, math.inf))
     for v in out:
-        if v.unit != "1":
+        if v.unit is not None:
             try:
                 base_units(v.unit)
             except ValueError as error:
@@ -248,7 +248,7 @@ def _initial_dependencies(plant: SymbolicPlant, layout: _Layout, ref) -> dict[in
 
 
 def _unit_definitions(layout: _Layout) -> list[str]:
-    units = sorted({v.unit for v in layout.variables if v.unit != "1"})
+    units = sorted({v.unit for v in layout.variables if v.unit is not None})
     lines = ["  <UnitDefinitions>"]
     for unit in units:
         exponents = " ".join(f'{k}="{e}"' for k, e in base_units(unit).items())
@@ -294,7 +294,7 @@ def _model_description_2(plant, layout, interfaces, token, timestamp, experiment
         if v.initial:
             attrs += f' initial="{v.initial}"'
         real = []
-        if v.unit != "1":
+        if v.unit is not None:
             real.append(f'unit="{_attr(v.unit)}"')
         if v.start is not None:
             real.append(f'start="{_num(v.start)}"')
@@ -350,7 +350,7 @@ def _model_description_3(plant, layout, interfaces, token, timestamp, experiment
                  f'causality="{v.causality}"', f'variability="{v.variability}"']
         if v.initial:
             attrs.append(f'initial="{v.initial}"')
-        if v.unit != "1":
+        if v.unit is not None:
             attrs.append(f'unit="{_attr(v.unit)}"')
         if v.start is not None:
             attrs.append(f'start="{_num(v.start)}"')
@@ -484,7 +484,7 @@ MODEL_HIDDEN int model_check_constraints(const double *p, char *message, size_t 
 #endif /* MODEL_H */
 """
     names = ",\n    ".join(_c_string(v.name) for v in layout.variables)
-    units = ",\n    ".join(_c_string("" if v.unit == "1" else " " + v.unit) for v in layout.variables)
+    units = ",\n    ".join(_c_string("" if v.unit is None else " " + v.unit) for v in layout.variables)
     starts = ", ".join(_c_double(v.start) for v in layout.variables)
     mins = ", ".join(_c_double(v.min, "-HUGE_VAL") for v in layout.variables)
     maxs = ", ".join(_c_double(v.max, "HUGE_VAL") for v in layout.variables)
@@ -1755,7 +1755,7 @@ def export_fmu(plant: SymbolicPlant | str, path: str | os.PathLike, fmi_version:
                work_dir: str | os.PathLike | None = None) -> Path:
     """Write ``plant`` as an FMU to ``path`` and return the path.
 
-    plant : a SymbolicPlant or a name from ``blocks.plants.PLANTS``.
+    plant : a SymbolicPlant or a name from ``blocks.robots.models.PLANTS``.
     fmi_version : "2.0" or "3.0".
     interfaces : "cs" (Co-Simulation) and/or "me" (Model Exchange), or "cs,me".
     binary : build the binary for this platform (needs cmake and a C compiler);

@@ -33,7 +33,7 @@ from ctypes import byref, c_bool, c_double, c_float, c_int, c_int8, c_int16, c_i
     c_uint, c_uint8, c_uint16, c_uint32, c_uint64, c_void_p
 
 from blocks.core import Block, BlockError, ParameterError, Port, TerminateSimulation
-from blocks.plant_block import port_unit
+from blocks.units import port_unit
 from .archive import FmuError, check_binary, read_archive, remove_unpacked, unpack
 from .binding import STATUS, load, release
 

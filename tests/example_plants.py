@@ -2,7 +2,7 @@
 
 import sympy as sp
 
-from blocks.symbolic import Input, Output, Parameter, State, SymbolicPlant
+from blocks.symbolic import Input, Output, SymbolicParameter, State, SymbolicPlant
 
 
 def pendulum() -> SymbolicPlant:
@@ -14,8 +14,8 @@ def pendulum() -> SymbolicPlant:
         states=[State(th, 0.5, "rad", "angle"), State(om, 0.0, "rad/s", "angular velocity")],
         inputs=[Input("tau", [tau], 0.0, "N.m", "applied torque")],
         outputs=[Output("angle", [th], "rad"), Output("power", [tau * om], "W", "power of the applied torque")],
-        parameters=[Parameter(g, 9.81, "m/s2", 0.0, 100.0, "gravity"), Parameter(L, 1.0, "m", 0.01, 100.0),
-                    Parameter(m, 1.0, "kg", 0.01, 100.0), Parameter(c, 0.1, "N.m.s/rad", 0.0, 10.0)],
+        parameters=[SymbolicParameter(g, 9.81, "m/s2", 0.0, 100.0, "gravity"), SymbolicParameter(L, 1.0, "m", 0.01, 100.0),
+                    SymbolicParameter(m, 1.0, "kg", 0.01, 100.0), SymbolicParameter(c, 0.1, "N.m.s/rad", 0.0, 10.0)],
         derivatives=[om, -g / L * sp.sin(th) - c / (m * L**2) * om + tau / (m * L**2)],
     )
 
@@ -30,6 +30,6 @@ def mass() -> SymbolicPlant:
         states=[State(x, 0.0, "m", "position s"), State(v, 0.0, "m/s", "velocity w")],
         inputs=[Input("F", [F], 0.0, "N", "applied force")],
         outputs=[Output("x", [x], "m"), Output("v", [v], "m/s")],
-        parameters=[Parameter(m, 1.0, "kg", 0.01, 100.0, "mass")],
+        parameters=[SymbolicParameter(m, 1.0, "kg", 0.01, 100.0, "mass")],
         derivatives=[v, F / m],
     )

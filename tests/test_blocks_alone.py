@@ -9,9 +9,9 @@ import pytest
 from blocks import (Block, BlockError, Clock, Constant, Delay, Demux, FromArray, Gain, Integrator,
                     Mux, ParameterError, Port, Product, Saturation, Sine, StateSpace, Step, Sum,
                     TransferFunction, ZeroOrderHold)
-from blocks.kinematic import TrackingLaw
-from blocks.robots import Unicycle
-from blocks.trajectories import Circle
+from blocks.robots.tracking import TrackingLaw
+from blocks.robots.unicycle import Unicycle
+from blocks.robots.trajectories import Circle
 
 
 def test_sources_by_hand():

@@ -7,11 +7,11 @@ import pytest
 
 from blocks.disturbances import ParametricUncertainty, SinusoidalTorque, UniformNoise
 from blocks.formation import FormationError, lyapunov_v1
-from blocks.plant_block import PlantBlock
-from blocks.plants import differential_drive, unicycle
+from blocks.symbolic import PlantBlock
+from blocks.robots.models import differential_drive, unicycle
 from blocks.sliding import IntegralSlidingTorque, nominal_H, torque_law
 from blocks.sources import Constant
-from blocks.trajectories import Circle
+from blocks.robots.trajectories import Circle
 from blocks.units import ACCELERATION
 from diagrams.graph import Diagram
 from diagrams.master import simulate

@@ -12,8 +12,8 @@ from blocks.predictive import (
     DEFAULT_TS, THESIS_GAINS as G, DiscretePredictiveSlidingMode, DiscreteSlidingMode,
     formation_error,
 )
-from blocks.robots import Unicycle
-from blocks.trajectories import Circle, FigureEight
+from blocks.robots.unicycle import Unicycle
+from blocks.robots.trajectories import Circle, FigureEight
 from diagrams.master import simulate
 from diagrams.thesis.ch4 import formation_diagram
 

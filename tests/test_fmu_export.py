@@ -26,8 +26,8 @@ from fmpy.fmi3 import FMU3Model, FMU3Slave
 from fmpy.validation import validate_fmu
 from scipy.integrate import solve_ivp
 
-from blocks.plants import differential_drive, dynamic_robot, unicycle
-from blocks.symbolic import Input, Output, Parameter, State, SymbolicPlant
+from blocks.robots.models import differential_drive, dynamic_robot, unicycle
+from blocks.symbolic import Input, Output, SymbolicParameter, State, SymbolicPlant
 from fmus import exporter
 from fmus.exporter import FMUBuildError, export_fmu, fmu_files
 

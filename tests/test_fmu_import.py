@@ -9,8 +9,8 @@ import pytest
 fmpy = pytest.importorskip("fmpy")
 
 from blocks import Block, FromArray, Gain, Port, Sum  # noqa: E402
-from blocks.plant_block import PlantBlock  # noqa: E402
-from blocks.plants import PLANTS  # noqa: E402
+from blocks.symbolic import PlantBlock  # noqa: E402
+from blocks.robots.models import PLANTS  # noqa: E402
 from diagrams import Diagram, simulate  # noqa: E402
 from diagrams.master import SimulationError  # noqa: E402
 from fmus import FmuBlock, FmuError, export_fmu  # noqa: E402

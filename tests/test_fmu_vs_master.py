@@ -6,8 +6,8 @@ import pytest
 fmpy = pytest.importorskip("fmpy")
 
 from blocks import FromArray  # noqa: E402
-from blocks.plant_block import PlantBlock  # noqa: E402
-from blocks.plants import differential_drive  # noqa: E402
+from blocks.symbolic import PlantBlock  # noqa: E402
+from blocks.robots.models import differential_drive  # noqa: E402
 from diagrams import Diagram, simulate  # noqa: E402
 from fmus import export_fmu  # noqa: E402
 

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from blocks.plants import PLANTS, differential_drive, dynamic_robot, unicycle
-from blocks.symbolic import Constraint, Input, Output, Parameter, State, SymbolicPlant
+from blocks.robots.models import PLANTS, differential_drive, dynamic_robot, unicycle
+from blocks.symbolic import Constraint, Input, Output, SymbolicParameter, State, SymbolicPlant
 
 RNG = np.random.default_rng(7)
 
@@ -220,7 +220,7 @@ def test_port_layout_of_differential_drive():
 # ---------------------------------------------------------- construction errors
 def _parts():
     x, u, k = sp.symbols("x u k")
-    return x, u, k, [State(x, 0.0, "m")], [Input("u", [u], 0.0, "m/s")], [Parameter(k, 1.0, "1/s", 0.0, 10.0)]
+    return x, u, k, [State(x, 0.0, "m")], [Input("u", [u], 0.0, "m/s")], [SymbolicParameter(k, 1.0, "1/s", 0.0, 10.0)]
 
 
 def test_construction_errors_name_the_plant_and_the_problem():
@@ -238,7 +238,7 @@ def test_construction_errors_name_the_plant_and_the_problem():
     with pytest.raises(ValueError, match=r"name 'x' is used twice \(state and output\)"):
         SymbolicPlant(**{**ok, "outputs": [Output("x", [x])]}, derivatives=[u])
     with pytest.raises(ValueError, match=r"parameter 'k' = 1\.0 1/s is outside its range \[2, 3\] 1/s"):
-        SymbolicPlant(**{**ok, "parameters": [Parameter(k, 1.0, "1/s", 2.0, 3.0)]}, derivatives=[u])
+        SymbolicPlant(**{**ok, "parameters": [SymbolicParameter(k, 1.0, "1/s", 2.0, 3.0)]}, derivatives=[u])
     with pytest.raises(ValueError, match=r"violate k > 5 \(k=1\.0\): k must exceed 5"):
         SymbolicPlant(**ok, derivatives=[u], constraints=[Constraint(sp.StrictGreaterThan(k, 5), "k must exceed 5")])
     with pytest.raises(ValueError, match="'time' is reserved"):
@@ -246,6 +246,6 @@ def test_construction_errors_name_the_plant_and_the_problem():
     with pytest.raises(ValueError, match="port 'u': start has 1 entries for 2 elements"):
         Input("u", sp.symbols("a b"), start=[0.0])
     with pytest.raises(ValueError, match="invalid range"):
-        Parameter(k, 1.0, "1", 3.0, 2.0)
+        SymbolicParameter(k, 1.0, "1", 3.0, 2.0)
     with pytest.raises(ValueError, match="must be finite"):
         State(x, float("inf"))

@@ -44,11 +44,11 @@ import numpy as np
 
 from blocks.disturbances import ParametricUncertainty, SinusoidalTorque
 from blocks.formation import FormationError
-from blocks.plant_block import PlantBlock
-from blocks.plants import differential_drive
+from blocks.symbolic import PlantBlock
+from blocks.robots.models import differential_drive
 from blocks.sliding import VARIANTS, torque_law
 from blocks.sources import Constant
-from blocks.trajectories import Circle, Sinusoid
+from blocks.robots.trajectories import Circle, Sinusoid
 from blocks.units import ACCELERATION
 
 from .. import metrics as m

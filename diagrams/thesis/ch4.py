@@ -32,8 +32,8 @@ import numpy as np
 from blocks import Sum
 from blocks.discrete_control import DPSMFormation, DSMFormation, KinematicDisturbance
 from blocks.predictive import DEFAULT_TS, THESIS_GAINS, formation_error
-from blocks.robots import Unicycle
-from blocks.trajectories import Circle, FigureEight
+from blocks.robots.unicycle import Unicycle
+from blocks.robots.trajectories import Circle, FigureEight
 
 from .. import metrics as m
 from ..graph import Diagram

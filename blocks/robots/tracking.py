@@ -5,8 +5,8 @@ from __future__ import annotations
 import math
 from math import cos, sin
 
-from .core import Block, Parameter, Port
-from .units import POSE, VELOCITY
+from ..core import Block, Parameter, Port
+from ..units import POSE, VELOCITY
 
 __all__ = ["TrackingLaw"]
 

@@ -12,7 +12,7 @@ these expressions:
   and inputs, and how), so callers know about direct feedthrough;
 * the port layout a diagram block needs (`SymbolicPlant.port_layout`).
 
-The FMU exporter (`fmus.exporter`) generates C code from the same expressions.
+The FMU exporter (`fmus.export`) generates C code from the same expressions.
 This module does not depend on the rest of `blocks`.
 
 Conventions: a port of one scalar is named like the port (``v``); the elements of
@@ -35,7 +35,7 @@ __all__ = [
     "State",
     "Input",
     "Output",
-    "Parameter",
+    "SymbolicParameter",
     "Constraint",
     "Scalar",
     "Dependency",
@@ -51,7 +51,7 @@ _BACKENDS = ("math", "numpy")
 
 def _per_element(value: Any, n: int, what: str, port: str) -> tuple:
     """Broadcast a scalar attribute to the n elements of a port."""
-    if isinstance(value, (str, int, float)):
+    if value is None or isinstance(value, (str, int, float)):
         return (value,) * n
     values = tuple(value)
     if len(values) != n:
@@ -75,7 +75,7 @@ class State:
 
     symbol: sp.Symbol
     start: float = 0.0
-    unit: str = "1"
+    unit: str | None = None
     description: str = ""
 
     def __post_init__(self) -> None:
@@ -99,7 +99,7 @@ class Input:
     name: str
     symbols: Sequence[sp.Symbol]
     start: float | Sequence[float] = 0.0
-    unit: str | Sequence[str] = "1"
+    unit: str | None | Sequence[str | None] = None
     description: str | Sequence[str] = ""
 
     def __post_init__(self) -> None:
@@ -124,7 +124,7 @@ class Output:
 
     name: str
     expressions: Sequence[Any]
-    unit: str | Sequence[str] = "1"
+    unit: str | None | Sequence[str | None] = None
     description: str | Sequence[str] = ""
 
     def __post_init__(self) -> None:
@@ -143,12 +143,12 @@ class Output:
 
 
 @dataclass(frozen=True)
-class Parameter:
-    """A tunable parameter: default, SI unit, inclusive range [min, max], description."""
+class SymbolicParameter:
+    """A tunable parameter of a symbolic model: default, SI unit, inclusive range [min, max], description."""
 
     symbol: sp.Symbol
     default: float
-    unit: str = "1"
+    unit: str | None = None
     min: float = -math.inf
     max: float = math.inf
     description: str = ""
@@ -167,7 +167,7 @@ class Parameter:
         return self.symbol.name
 
     def range_text(self) -> str:
-        unit = "" if self.unit == "1" else f" {self.unit}"
+        unit = "" if self.unit is None else f" {self.unit}"
         return f"[{self.min:g}, {self.max:g}]{unit}"
 
 
@@ -295,7 +295,7 @@ class SymbolicPlant:
     description : one line, with the thesis equation numbers.
     states : `State` objects, in state-vector order.
     inputs, outputs : `Input` / `Output` ports, in flat-vector order.
-    parameters : `Parameter` objects.
+    parameters : `SymbolicParameter` objects.
     derivatives : f, one expression per state (sequence in state order, or a
         mapping state symbol -> expression).
     constraints : `Constraint` relations between parameters checked together
@@ -309,7 +309,7 @@ class SymbolicPlant:
         states: Sequence[State],
         inputs: Sequence[Input],
         outputs: Sequence[Output],
-        parameters: Sequence[Parameter],
+        parameters: Sequence[SymbolicParameter],
         derivatives: Sequence[Any] | Mapping[sp.Symbol, Any],
         constraints: Sequence[Constraint] = (),
     ) -> None:
@@ -325,7 +325,7 @@ class SymbolicPlant:
         if not self.states:
             raise ValueError(f"plant '{name}': at least one state is required")
         for group, cls in ((self.states, State), (self.inputs, Input), (self.outputs, Output),
-                           (self.parameters, Parameter), (self.constraints, Constraint)):
+                           (self.parameters, SymbolicParameter), (self.constraints, Constraint)):
             for item in group:
                 if not isinstance(item, cls):
                     raise TypeError(f"plant '{name}': expected {cls.__name__}, got {item!r}")
@@ -438,7 +438,7 @@ class SymbolicPlant:
         """Start values of the flat input vector."""
         return tuple(s.start for s in self.input_scalars)
 
-    def parameter(self, name: str) -> Parameter:
+    def parameter(self, name: str) -> SymbolicParameter:
         for p in self.parameters:
             if p.name == name:
                 return p
@@ -470,7 +470,7 @@ class SymbolicPlant:
             except (TypeError, ValueError):
                 raise ValueError(f"plant '{self.name}': parameter '{p.name}' must be a number, got {value!r}") from None
             if not (p.min <= number <= p.max):  # also rejects NaN
-                unit = "" if p.unit == "1" else f" {p.unit}"
+                unit = "" if p.unit is None else f" {p.unit}"
                 raise ValueError(f"plant '{self.name}': parameter '{p.name}' = {number!r}{unit} is outside "
                                  f"its range {p.range_text()}")
             out.append(number)

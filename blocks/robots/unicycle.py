@@ -7,8 +7,8 @@ from math import cos, sin
 
 import numpy as np
 
-from .core import Block, Parameter, Port, as_vector
-from .units import POSE, VELOCITY
+from ..core import Block, Parameter, Port, as_vector
+from ..units import POSE, VELOCITY
 
 __all__ = ["Unicycle"]
 

@@ -3,24 +3,17 @@
 The plant's equations are written once (sympy); this block evaluates the
 numeric functions generated from them, and :func:`fmus.export_fmu` turns the
 same expressions into an FMU's C code, so the two cannot drift apart.
-Port units join the per-element units: ``("m", "m", "rad")`` -> ``"[m, m, rad]"``.
+Port units join the per-element units (:func:`blocks.units.port_unit`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .core import Block, BlockError, Port, as_vector
+from ..core import Block, BlockError, Port, as_vector
+from ..units import port_unit
 
-__all__ = ["PlantBlock", "port_unit"]
-
-
-def port_unit(units) -> str:
-    """One unit string for a port from its elements' units."""
-    units = tuple(units)
-    if len(set(units)) == 1:
-        return units[0]
-    return "[" + ", ".join(units) + "]"
+__all__ = ["PlantBlock"]
 
 
 class PlantBlock(Block):

@@ -5,8 +5,8 @@ from __future__ import annotations
 import math
 from math import cos, sin
 
-from .core import Block, Parameter, Port
-from .units import ACCELERATION, POSE, VELOCITY
+from ..core import Block, Parameter, Port
+from ..units import ACCELERATION, POSE, VELOCITY
 
 __all__ = ["Circle", "ParametricPath", "Sinusoid", "FigureEight"]
 

@@ -18,7 +18,7 @@ from typing import Callable
 
 import sympy as sp
 
-from blocks.symbolic import Constraint, Input, Output, Parameter, State, SymbolicPlant
+from ..symbolic import Constraint, Input, Output, State, SymbolicParameter, SymbolicPlant
 
 __all__ = ["unicycle", "differential_drive", "dynamic_robot", "PLANTS"]
 
@@ -65,7 +65,7 @@ def unicycle(d: float = 0.0) -> SymbolicPlant:
         inputs=[Input("v", [v], 0.0, "m/s", "linear velocity nu"),
                 Input("w", [w], 0.0, "rad/s", "angular velocity omega")],
         outputs=[_pose_output(x, y, th)],
-        parameters=[Parameter(dd, d, "m", 0.0, _INF, "distance d between the rear axle and the tracked point (2.1)")],
+        parameters=[SymbolicParameter(dd, d, "m", 0.0, _INF, "distance d between the rear axle and the tracked point (2.1)")],
         derivatives=_kinematics(th, v, w, dd),
     )
 
@@ -78,11 +78,11 @@ def _body(m_default, I_default, R_default, r_default, d_default):
     states += [State(v, 0.0, "m/s", "linear velocity nu (body velocity U[1])"),
                State(w, 0.0, "rad/s", "angular velocity omega (body velocity U[2])")]
     params = [
-        Parameter(m, m_default, "kg", 0.0, _INF, "robot mass m"),
-        Parameter(I, I_default, "kg.m2", 0.0, _INF, "total moment of inertia I"),
-        Parameter(R, R_default, "m", 0.0, _INF, "half of the robot width (the width is 2R)"),
-        Parameter(r, r_default, "m", 0.0, _INF, "wheel radius r"),
-        Parameter(d, d_default, "m", 0.0, _INF, "distance d between the rear axle and the tracked point"),
+        SymbolicParameter(m, m_default, "kg", 0.0, _INF, "robot mass m"),
+        SymbolicParameter(I, I_default, "kg.m2", 0.0, _INF, "total moment of inertia I"),
+        SymbolicParameter(R, R_default, "m", 0.0, _INF, "half of the robot width (the width is 2R)"),
+        SymbolicParameter(r, r_default, "m", 0.0, _INF, "wheel radius r"),
+        SymbolicParameter(d, d_default, "m", 0.0, _INF, "distance d between the rear axle and the tracked point"),
     ]
     constraints = [
         Constraint(sp.StrictGreaterThan(m, 0), "the mass m must be positive"),
