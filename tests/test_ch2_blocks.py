@@ -13,8 +13,8 @@ from blocks.sliding import IntegralSlidingTorque, nominal_H, torque_law
 from blocks.sources import Constant
 from blocks.robots.trajectories import Circle
 from blocks.units import ACCELERATION
-from diagrams.graph import Diagram
-from diagrams.master import simulate
+from diagrams import Diagram
+from diagrams import simulate
 
 PI = math.pi
 

@@ -7,7 +7,7 @@ from blocks.core import BlockError
 from blocks.formation_n import (DoubleIntegrators, DynamicRobots, FormationController, InputTransformation,
                                 Leader, UniformUncertainty, formation_diagram, hexagon_offsets)
 from blocks.topology import CommunicationGraph, LEADER, figure_3_1, random_spanning_tree, ring
-from diagrams.master import simulate
+from diagrams import simulate
 
 Z0 = np.array([[0.10, 0.4], [-0.25, 0.5], [-0.5, 0.45], [-0.4, -0.3], [-0.1, -0.5]])
 

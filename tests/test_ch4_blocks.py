@@ -14,7 +14,7 @@ from blocks.predictive import (
 )
 from blocks.robots.unicycle import Unicycle
 from blocks.robots.trajectories import Circle, FigureEight
-from diagrams.master import simulate
+from diagrams import simulate
 from diagrams.thesis.ch4 import formation_diagram
 
 L_D, PSI_D = 1.0, 4 * math.pi / 3

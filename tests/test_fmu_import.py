@@ -12,7 +12,7 @@ from blocks import Block, FromArray, Gain, Port, Sum  # noqa: E402
 from blocks.symbolic import PlantBlock  # noqa: E402
 from blocks.robots.models import PLANTS  # noqa: E402
 from diagrams import Diagram, simulate  # noqa: E402
-from diagrams.master import SimulationError  # noqa: E402
+from diagrams import SimulationError  # noqa: E402
 from fmus import FmuBlock, FmuError, export_fmu  # noqa: E402
 
 from example_plants import mass, pendulum  # noqa: E402

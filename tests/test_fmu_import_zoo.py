@@ -14,7 +14,7 @@ fmpy = pytest.importorskip("fmpy")
 import fmu_zoo  # noqa: E402
 from blocks import Constant, FromArray, Gain, Sine  # noqa: E402
 from diagrams import Diagram, simulate  # noqa: E402
-from diagrams.master import SimulationError  # noqa: E402
+from diagrams import SimulationError  # noqa: E402
 from fmus import FmuBlock, FmuError  # noqa: E402
 
 G, E, H0, V_MIN = 9.81, 0.7, 1.0, 0.1
