@@ -4,7 +4,7 @@ from .graph import AlgebraicLoopError, Diagram, DiagramError
 from .compile import compile_diagram
 from .master import SimulationError, simulate
 from .results import Result
-from . import metrics, sweep
+from . import metrics
 
 __all__ = ["AlgebraicLoopError", "Diagram", "DiagramError", "Result", "SimulationError",
-           "compile_diagram", "metrics", "simulate", "sweep"]
+           "compile_diagram", "metrics", "simulate"]

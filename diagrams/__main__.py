@@ -1,10 +1,16 @@
 """Command line: ``python -m diagrams list | run NAME --out DIR | reproduce --out DIR | draw NAME --out FILE | bench
-| sweep NAME --out DIR [--grid k=1,2] [--seeds N] | sweep-summary DIR``."""
+| sweep NAME --out DIR [--grid k=1,2] [--seeds N] | sweep-summary DIR``.
+
+Exit codes (the same as ``python -m fmus``): 0 done; 2 bad arguments (an unknown scenario, parameter
+or variant, a malformed value, a parameter out of its range, a bad sweep request); 1 a run that failed.
+"""
 
 from __future__ import annotations
 
 import argparse
 import sys
+
+BAD_ARGUMENTS, RUN_FAILED = 2, 1  # argparse's own refusals exit with 2 too
 
 
 def main(argv=None) -> int:
@@ -43,7 +49,9 @@ def main(argv=None) -> int:
     ssum.add_argument("out", metavar="DIR")
     args = ap.parse_args(argv)
 
+    from blocks import ParameterError
     from . import scenarios
+    from .scenarios.sweep import SweepError
 
     try:
         if args.cmd == "list":
@@ -55,7 +63,7 @@ def main(argv=None) -> int:
                                          progress=lambda v: print(f"  {v} done", flush=True))
             print(f"{args.name}: wrote {len(out['files'])} files to {args.out}")
         elif args.cmd == "reproduce":
-            from .report import reproduce
+            from .scenarios.report import reproduce
 
             print(f"wrote {reproduce(args.out, args.only)}")
         elif args.cmd == "draw":
@@ -70,7 +78,7 @@ def main(argv=None) -> int:
             for path in draw(variants[key][0], args.out):
                 print(f"wrote {path}")
         elif args.cmd == "sweep":
-            from .sweep import parse_grid, sweep
+            from .scenarios.sweep import parse_grid, sweep
 
             try:
                 out = sweep(args.name, args.out, parse_grid(args.grid), args.seeds,
@@ -84,9 +92,9 @@ def main(argv=None) -> int:
             if out["lost"]:
                 print(f"error: {len(out['lost'])} runs lost (worker failures); run the same command again "
                       f"to retry them", file=sys.stderr)
-                return 1
+                return RUN_FAILED
         elif args.cmd == "sweep-summary":
-            from .sweep import summarize
+            from .scenarios.sweep import summarize
 
             for path in summarize(args.out):
                 print(f"wrote {path}")
@@ -94,9 +102,12 @@ def main(argv=None) -> int:
             from .bench import run as bench
 
             bench()
-    except (scenarios.ScenarioError, ValueError, RuntimeError, OSError) as e:
+    except (scenarios.ScenarioError, SweepError, ParameterError) as e:
         print(f"error: {e}", file=sys.stderr)
-        return 2
+        return BAD_ARGUMENTS
+    except (ValueError, RuntimeError, OSError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return RUN_FAILED
     return 0
 
 

@@ -5,12 +5,13 @@ import math
 import numpy as np
 import pytest
 
-from blocks.disturbances import ParametricUncertainty, SinusoidalTorque, UniformNoise
-from blocks.formation import FormationError, lyapunov_v1
+from blocks import UniformNoise
+from blocks.thesis.ch2.disturbances import ParametricUncertainty, SinusoidalTorque
+from blocks.thesis.ch2.formation import FormationError, lyapunov_v1
 from blocks.symbolic import PlantBlock
 from blocks.robots.models import differential_drive, unicycle
-from blocks.sliding import IntegralSlidingTorque, nominal_H, torque_law
-from blocks.sources import Constant
+from blocks.thesis.ch2.sliding import IntegralSlidingTorque, nominal_H, torque_law
+from blocks import Constant
 from blocks.robots.trajectories import Circle
 from blocks.units import ACCELERATION
 from diagrams import Diagram

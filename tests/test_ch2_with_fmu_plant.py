@@ -6,7 +6,7 @@ pytest.importorskip("fmpy")
 
 from diagrams import simulate  # noqa: E402
 from diagrams.scenarios import get  # noqa: E402
-from diagrams.thesis.ch2 import build_comparison, follower_metrics  # noqa: E402
+from diagrams.scenarios.thesis.ch2 import build_comparison, follower_metrics  # noqa: E402
 from fmus import FmuBlock, export_fmu  # noqa: E402
 
 

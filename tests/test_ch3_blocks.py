@@ -4,10 +4,11 @@ import numpy as np
 import pytest
 
 from blocks.core import BlockError
-from blocks.formation_n import (DoubleIntegrators, DynamicRobots, FormationController, InputTransformation,
-                                Leader, UniformUncertainty, formation_diagram, hexagon_offsets)
-from blocks.topology import CommunicationGraph, LEADER, figure_3_1, random_spanning_tree, ring
+from blocks import UniformNoise
+from blocks.thesis.ch3 import DoubleIntegrators, DynamicRobots, FormationController, InputTransformation, Leader
+from blocks.thesis.ch3.topology import CommunicationGraph, LEADER, figure_3_1, random_spanning_tree, ring
 from diagrams import simulate
+from diagrams.scenarios.thesis.ch3 import formation_diagram, hexagon_offsets
 
 Z0 = np.array([[0.10, 0.4], [-0.25, 0.5], [-0.5, 0.45], [-0.4, -0.3], [-0.1, -0.5]])
 
@@ -40,11 +41,12 @@ def test_transformation_block_alone_inverts_the_model():
     tau = tf.compute_outputs(0, None, (u, body))[0]
     dx = rob.derivatives(0, x, (tau, np.zeros(3 * N)))
     # head acceleration from (3.6): d/dt (H U) = H dU/dt + sigma
-    from blocks import consensus_laws as cl
+    from blocks.thesis.ch3 import laws as cl
+    from blocks.robots import dynamics as dyn
     th, nu, w = body[:N], body[N:2 * N], body[2 * N:]
-    acc = cl.acceleration_from_torques(tau.reshape(N, 2), th, nu, w, cl.RobotParameters())
+    acc = dyn.acceleration_from_torques(tau.reshape(N, 2), th, nu, w, dyn.RobotParameters())
     np.testing.assert_allclose(acc.ravel(), u, atol=1e-12)
-    np.testing.assert_allclose(dx[3 * N:4 * N], cl.body_velocity(u.reshape(N, 2) - cl.drift_acceleration(th, nu, w, 0.04), th, 0.04)[0], atol=1e-9)
+    np.testing.assert_allclose(dx[3 * N:4 * N], dyn.body_velocity(u.reshape(N, 2) - dyn.drift_acceleration(th, nu, w, 0.04), th, 0.04)[0], atol=1e-9)
 
 
 def test_fractional_surface_guarded_at_zero_error():
@@ -91,7 +93,8 @@ def test_dsmc_inputs_satisfy_the_local_equations():
     un = np.array([0.1, -0.2])
     u, e = c.compute_outputs(0, None, (z, v, np.zeros(2), np.zeros(2), un))[:2]
     u = u.reshape(30, 2)
-    from blocks import consensus_laws as cl
+    from blocks.thesis.ch3 import laws as cl
+    from blocks.robots import dynamics as dyn
     ed = c.errors(z.reshape(30, 2), v.reshape(30, 2), np.zeros(2), np.zeros(2))[1]
     r = cl.dsmc_command(e.reshape(30, 2), ed)
     for i in range(30):
@@ -109,10 +112,10 @@ def test_refuses_graph_without_spanning_tree_naming_robots():
 
 
 def test_uncertainty_same_seed_same_bits():
-    a, b, c = UniformUncertainty(6, seed=5), UniformUncertainty(6, seed=5), UniformUncertainty(6, seed=6)
-    sa = [a.compute_outputs(0, None, None)[0] for _ in range(50)]
-    sb = [b.compute_outputs(0, None, None)[0] for _ in range(50)]
-    sc = [c.compute_outputs(0, None, None)[0] for _ in range(50)]
+    a, b, c = (UniformNoise(-0.025, 0.025, 6, seed=s, sample_time=1e-3) for s in (5, 5, 6))
+    sa = [a.compute_outputs(k * 1e-3, None, None)[0] for k in range(50)]
+    sb = [b.compute_outputs(k * 1e-3, None, None)[0] for k in range(50)]
+    sc = [c.compute_outputs(k * 1e-3, None, None)[0] for k in range(50)]
     assert np.array_equal(np.array(sa), np.array(sb))
     assert not np.array_equal(np.array(sa), np.array(sc))
     assert np.abs(np.array(sa)).max() <= 0.025

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from diagrams.scenarios import get, run_scenario
-from diagrams.thesis.ch3 import THESIS_TABLE_3_1
+from diagrams.scenarios.thesis.ch3 import THESIS_TABLE_3_1
 
 
 @pytest.fixture(scope="module")

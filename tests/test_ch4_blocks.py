@@ -7,15 +7,15 @@ import pytest
 
 from blocks import Sum
 from blocks.core import BlockError
-from blocks.discrete_control import DPSMFormation, DSMFormation, KinematicDisturbance
-from blocks.predictive import (
-    DEFAULT_TS, THESIS_GAINS as G, DiscretePredictiveSlidingMode, DiscreteSlidingMode,
-    formation_error,
-)
+from blocks.thesis.ch4 import DPSMFormation, DSMFormation, KinematicDisturbance
+from blocks.thesis.ch4.dpsm import DiscretePredictiveSlidingMode
+from blocks.thesis.ch4.dsm import DiscreteSlidingMode
+from blocks.thesis.ch4.error_model import formation_error
+from blocks.thesis.ch4.parameters import DEFAULT_TS, THESIS_GAINS as G
 from blocks.robots.unicycle import Unicycle
 from blocks.robots.trajectories import Circle, FigureEight
 from diagrams import simulate
-from diagrams.thesis.ch4 import formation_diagram
+from diagrams.scenarios.thesis.ch4 import formation_diagram
 
 L_D, PSI_D = 1.0, 4 * math.pi / 3
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from diagrams.scenarios import get, names, run_scenario
-from diagrams.thesis.ch4 import INDEX_NAMES, TABLE_4_1
+from diagrams.scenarios.thesis.ch4 import INDEX_NAMES, TABLE_4_1
 
 T_CMP, T_EIGHT = 20.0, 30.0
 

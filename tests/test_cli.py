@@ -10,10 +10,10 @@ import pytest
 
 from diagrams import scenarios
 from diagrams.__main__ import main
-from diagrams.bench import diagram_run, numpy_loop, pure_python_loop
+from diagrams.bench.unicycle import diagram_run, numpy_loop, pure_python_loop
 from diagrams.draw import to_dot
-from diagrams.examples import pid_mass_spring_damper
-from diagrams.report import reproduce, table_markdown
+from diagrams.scenarios.examples import pid_mass_spring_damper
+from diagrams.scenarios.report import reproduce, table_markdown
 
 
 def test_list_names_the_example(capsys):

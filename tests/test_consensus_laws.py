@@ -1,4 +1,4 @@
-"""Tests of blocks.consensus_laws: (3.1)-(3.10) robot model, (3.12)-(3.25) laws."""
+"""Tests of blocks.thesis.ch3.laws: (3.1)-(3.10) robot model, (3.12)-(3.25) laws."""
 
 import numpy as np
 import pytest
@@ -6,10 +6,12 @@ from hypothesis import given, settings, strategies as st
 from hypothesis.extra import numpy as hnp
 from scipy.integrate import solve_ivp
 
-from blocks import consensus_laws as cl
-from blocks.topology import CommunicationGraph, chain, figure_3_1, random_spanning_tree, star
+from blocks.thesis.ch3 import laws as cl
 
-P = cl.RobotParameters()
+from blocks.robots import dynamics as dyn
+from blocks.thesis.ch3.topology import CommunicationGraph, chain, figure_3_1, random_spanning_tree, star
+
+P = dyn.RobotParameters()
 FAST = settings(max_examples=60, deadline=None)
 finite = st.floats(-5, 5, allow_nan=False, allow_infinity=False)
 
@@ -27,17 +29,17 @@ def test_thesis_parameters_and_reduced_inertia():
 
 def test_torques_hand_values_at_rest():
     # theta = 0, nu = omega = 0: sigma = 0, H = diag(1, d)
-    np.testing.assert_allclose(cl.torques_from_acceleration([1.0, 0.0], 0.0, 0.0, 0.0, P),
+    np.testing.assert_allclose(dyn.torques_from_acceleration([1.0, 0.0], 0.0, 0.0, 0.0, P),
                                [P.r * P.m / 2, P.r * P.m / 2], rtol=1e-14)
     t = 0.5 * P.r * (1.7e-4 - 0.032 * 0.0016) * 25.0 / P.R  # a_w = 1/d = 25 rad/s^2
-    np.testing.assert_allclose(cl.torques_from_acceleration([0.0, 1.0], 0.0, 0.0, 0.0, P), [t, -t], rtol=1e-14)
+    np.testing.assert_allclose(dyn.torques_from_acceleration([0.0, 1.0], 0.0, 0.0, 0.0, P), [t, -t], rtol=1e-14)
     assert t == pytest.approx(1.120754717e-3)
 
 
 def test_drift_is_dH_dt_times_velocity():
     th, nu, om, h = 0.7, 0.3, -1.1, 1e-6
-    Hdot = (cl.head_jacobian(th + h * om, P.d) - cl.head_jacobian(th - h * om, P.d)) / (2 * h)
-    np.testing.assert_allclose(cl.drift_acceleration(th, nu, om, P.d), Hdot @ [nu, om], rtol=1e-8)
+    Hdot = (dyn.head_jacobian(th + h * om, P.d) - dyn.head_jacobian(th - h * om, P.d)) / (2 * h)
+    np.testing.assert_allclose(dyn.drift_acceleration(th, nu, om, P.d), Hdot @ [nu, om], rtol=1e-8)
 
 
 def _random_states(rng, n):
@@ -49,20 +51,20 @@ def test_transformation_3_8_on_the_euler_lagrange_robot_gives_the_double_integra
     """(3.8) applied to (3.2) with its constraint force gives (3.9)-(3.10), to 1e-12."""
     rng = np.random.default_rng(20240611)
     for th, nu, om, u, D in zip(*_random_states(rng, 200)):
-        tau = cl.torques_from_acceleration(u, th, nu, om, P)
-        M, V, B = cl.dynamic_matrices(th, om, P)
-        qd = cl.kinematic_matrix(th, P.d) @ [nu, om]
+        tau = dyn.torques_from_acceleration(u, th, nu, om, P)
+        M, V, B = dyn.dynamic_matrices(th, om, P)
+        qd = dyn.kinematic_matrix(th, P.d) @ [nu, om]
         a = np.array([-np.sin(th), np.cos(th), -P.d])  # (2.1): A(q) dq/dt = 0
         a_dot = om * np.array([-np.cos(th), -np.sin(th), 0.0])
         kkt = np.zeros((4, 4))
         kkt[:3, :3], kkt[:3, 3], kkt[3, :3] = M, a, a
         qdd = np.linalg.solve(kkt, np.r_[B @ tau - V @ qd - D, -a_dot @ qd])[:3]
         assert abs(a @ qdd + a_dot @ qd) < 1e-12  # constraint kept
-        np.testing.assert_allclose(qdd[:2], u + cl.equivalent_disturbance(D, th, P), rtol=0, atol=1e-12)
-        np.testing.assert_allclose(qdd[:2], cl.acceleration_from_torques(tau, th, nu, om, P, D),
+        np.testing.assert_allclose(qdd[:2], u + dyn.equivalent_disturbance(D, th, P), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(qdd[:2], dyn.acceleration_from_torques(tau, th, nu, om, P, D),
                                    rtol=0, atol=1e-12)
-        dz, dv = cl.double_integrator_derivative(cl.head_velocity(th, nu, om, P.d), u,
-                                                 cl.equivalent_disturbance(D, th, P))
+        dz, dv = dyn.double_integrator_derivative(dyn.head_velocity(th, nu, om, P.d), u,
+                                                 dyn.equivalent_disturbance(D, th, P))
         np.testing.assert_allclose(dv, qdd[:2], atol=1e-12)
         np.testing.assert_allclose(dz, qd[:2], atol=1e-15)
 
@@ -70,8 +72,8 @@ def test_transformation_3_8_on_the_euler_lagrange_robot_gives_the_double_integra
 def test_reduced_matrices_of_3_3_from_the_matrices_of_3_2():
     rng = np.random.default_rng(1)
     th, nu, om, _, _ = _random_states(rng, 50)
-    M, V, B = cl.dynamic_matrices(th, om, P)
-    J = cl.kinematic_matrix(th, P.d)
+    M, V, B = dyn.dynamic_matrices(th, om, P)
+    J = dyn.kinematic_matrix(th, P.d)
     Jdot = om[:, None, None] * np.stack([np.stack([-np.sin(th), -P.d * np.cos(th)], -1),
                                         np.stack([np.cos(th), -P.d * np.sin(th)], -1),
                                         np.zeros((50, 2))], -2)
@@ -79,33 +81,33 @@ def test_reduced_matrices_of_3_3_from_the_matrices_of_3_2():
     Mbar, Bbar = Jt @ M @ J, Jt @ B
     np.testing.assert_allclose(Mbar, np.broadcast_to(np.diag([P.m, P.reduced_inertia]), Mbar.shape), atol=1e-17)
     np.testing.assert_allclose(Jt @ (M @ Jdot + V @ J), 0.0, atol=1e-15)  # Vbar_m = 0 (3.3)
-    G = cl.head_jacobian(th, P.d) @ np.linalg.solve(Mbar, Bbar)
-    np.testing.assert_allclose(cl.input_gain(th, P), G, rtol=1e-12)
+    G = dyn.head_jacobian(th, P.d) @ np.linalg.solve(Mbar, Bbar)
+    np.testing.assert_allclose(dyn.input_gain(th, P), G, rtol=1e-12)
     assert np.all(np.abs(np.linalg.det(M) - P.m**2 * P.reduced_inertia) < 1e-18)
 
 
 @FAST
 @given(finite, finite, finite, hnp.arrays(float, 2, elements=finite))
 def test_torques_and_acceleration_are_inverse(th, nu, om, u):
-    tau = cl.torques_from_acceleration(u, th, nu, om, P)
-    np.testing.assert_allclose(cl.acceleration_from_torques(tau, th, nu, om, P), u,
+    tau = dyn.torques_from_acceleration(u, th, nu, om, P)
+    np.testing.assert_allclose(dyn.acceleration_from_torques(tau, th, nu, om, P), u,
                                atol=1e-10 * (1 + abs(nu * om) + om**2))
-    np.testing.assert_allclose(cl.torques_from_acceleration(cl.acceleration_from_torques(tau, th, nu, om, P),
+    np.testing.assert_allclose(dyn.torques_from_acceleration(dyn.acceleration_from_torques(tau, th, nu, om, P),
                                                             th, nu, om, P), tau, atol=1e-12)
-    nu2, om2 = cl.body_velocity(cl.head_velocity(th, nu, om, P.d), th, P.d)
+    nu2, om2 = dyn.body_velocity(dyn.head_velocity(th, nu, om, P.d), th, P.d)
     np.testing.assert_allclose([nu2, om2], [nu, om], atol=1e-12)
 
 
 def test_disturbance_scale_through_3_10():
     # |D_theta| = 0.025 alone, theta = 0: delta = -(0, d D_theta / (I - m d^2))
-    np.testing.assert_allclose(cl.equivalent_disturbance([0, 0, 0.025], 0.0, P),
+    np.testing.assert_allclose(dyn.equivalent_disturbance([0, 0, 0.025], 0.0, P),
                                [0.0, -0.04 * 0.025 / P.reduced_inertia], rtol=1e-14)
 
 
 def test_robot_shapes_broadcast():
     th = np.zeros((4, 3))
-    assert cl.torques_from_acceleration(np.ones((4, 3, 2)), th, th, th, P).shape == (4, 3, 2)
-    assert cl.dynamic_matrices(th, th, P)[0].shape == (4, 3, 3, 3)
+    assert dyn.torques_from_acceleration(np.ones((4, 3, 2)), th, th, th, P).shape == (4, 3, 2)
+    assert dyn.dynamic_matrices(th, th, P)[0].shape == (4, 3, 3, 3)
 
 
 @pytest.mark.parametrize("kwargs, match", [
@@ -114,14 +116,14 @@ def test_robot_shapes_broadcast():
 ])
 def test_bad_robot_parameters(kwargs, match):
     with pytest.raises(ValueError, match=match):
-        cl.RobotParameters(**kwargs)
+        dyn.RobotParameters(**kwargs)
 
 
 def test_bad_robot_shapes():
     with pytest.raises(ValueError, match=r"u must have shape \(\.\.\., 2\)"):
-        cl.torques_from_acceleration([1.0, 2.0, 3.0], 0.0, 0.0, 0.0, P)
+        dyn.torques_from_acceleration([1.0, 2.0, 3.0], 0.0, 0.0, 0.0, P)
     with pytest.raises(ValueError, match=r"disturbance must have shape \(\.\.\., 3\)"):
-        cl.equivalent_disturbance([1.0, 2.0], 0.0, P)
+        dyn.equivalent_disturbance([1.0, 2.0], 0.0, P)
 
 
 # ------------------------------------------------------------ formation error

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from scipy import integrate, special
 
-from blocks.fractional import (
+from blocks.operators.fractional import (
     METHODS, FastProductRule, GrunwaldLetnikov, LubichBDF2, OustaloupFilter, ProductRule,
     SOERealization, fractional_operator, harmonic_reference, oustaloup_discrete, oustaloup_ss,
     oustaloup_tf, oustaloup_zpk, power_reference, soe_kernel,

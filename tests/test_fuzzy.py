@@ -5,7 +5,7 @@ import pytest
 import simpful as sf
 from hypothesis import given, settings, strategies as st
 
-from blocks.fuzzy import (
+from blocks.operators.fuzzy import (
     DEFAULT_OUTPUT_PEAKS, INPUT_LABELS, OUTPUT_LABELS, TABLE_2_1, FuzzyGainScheduler,
 )
 

@@ -1,4 +1,4 @@
-"""Tests of blocks.predictive: error model (4.4)-(4.13), DSM (4.17), DPSM (4.25)."""
+"""Tests of blocks.thesis.ch4: error model (4.4)-(4.13), DSM (4.17), DPSM (4.25)."""
 
 import math
 
@@ -6,22 +6,12 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from blocks.predictive import (
-    DEFAULT_TS,
-    THESIS_GAINS,
-    DiscretePredictiveSlidingMode,
-    DiscreteSlidingMode,
-    QPFailure,
-    discrete_error_model,
-    discretise,
-    error_dynamics,
-    feedforward,
-    formation_error,
-    input_disturbance,
-    linearise,
-    reaching_law_step,
-    unicycle,
-)
+from blocks.robots.models import unicycle
+from blocks.thesis.ch4.disturbance import input_disturbance
+from blocks.thesis.ch4.dpsm import DiscretePredictiveSlidingMode, QPFailure
+from blocks.thesis.ch4.dsm import DiscreteSlidingMode, reaching_law_step
+from blocks.thesis.ch4.error_model import discrete_error_model, discretise, error_dynamics, feedforward, formation_error, linearise
+from blocks.thesis.ch4.parameters import DEFAULT_TS, THESIS_GAINS
 
 G = THESIS_GAINS
 TS = DEFAULT_TS
@@ -104,8 +94,9 @@ def test_error_dynamics_match_derivative_of_formation_error(leader, reverse):
 
     t0, h = 7.0, 1e-5
     q0 = np.array([0.4, -0.7, 0.3])
-    qp = rk4(lambda q: unicycle(q, u, d), q0, h)
-    qm = rk4(lambda q: unicycle(q, u, d), q0, -h)
+    robot = unicycle().numeric()  # the one unicycle model (4.2)-(4.3): dq/dt = J(q)(u + Delta)
+    qp = rk4(lambda q: np.asarray(robot.derivatives(q, u + d)), q0, h)
+    qm = rk4(lambda q: np.asarray(robot.derivatives(q, u + d)), q0, -h)
     de = (err(t0 + h, qp).e - err(t0 - h, qm).e) / (2 * h)
     fe = err(t0, q0)
     np.testing.assert_allclose(error_dynamics(fe.e, fe.v_d, fe.w_d, u, d), de, atol=1e-7)

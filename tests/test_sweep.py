@@ -13,12 +13,12 @@ import pytest
 from distributed import Client, LocalCluster
 
 from blocks import TransferFunction
-from blocks.disturbances import UniformNoise
+from blocks import UniformNoise
 from diagrams import Diagram, metrics, simulate
 from diagrams.__main__ import main
 from diagrams.scenarios import get
-from diagrams.sweep import SweepError, parse_grid, plan, run_one, summarize, sweep
-from diagrams.thesis.ch2 import plant_mass_inertia
+from diagrams.scenarios.sweep import SweepError, parse_grid, plan, run_one, summarize, sweep
+from diagrams.scenarios.thesis.ch2 import plant_mass_inertia
 
 
 def noisy_lag(p):
@@ -158,7 +158,7 @@ def test_cli_sweep_of_ch2_records_failed_runs_and_resumes(tmp_path, capsys):
     folder = tmp_path / "s"
     bad = json.loads((folder / "runs" / "m=-1.0,seed=1.json").read_text())
     assert bad["params"] == {"m": -1.0, "seed": 1} and bad["error"].startswith("BlockError: ")
-    assert "need m > 0" in bad["error"] and "metrics" not in bad
+    assert "RobotParameters.m must be finite and > 0, got -1.0" in bad["error"] and "metrics" not in bad
     md = (folder / "summary.md").read_text()
     assert "4 runs: 2 done, 2 failed, 0 missing" in md and "| m=-1.0,seed=0 | BlockError: " in md
     assert "| -1.0 |  | 0 | 2 |" in md

@@ -1,11 +1,11 @@
-"""Tests of blocks.topology: Fig. 3.1's matrices, Lemma 3.2, generators."""
+"""Tests of blocks.thesis.ch3.topology: Fig. 3.1's matrices, Lemma 3.2, generators."""
 
 import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 from hypothesis.extra import numpy as hnp
 
-from blocks.topology import (
+from blocks.thesis.ch3.topology import (
     LEADER,
     CommunicationGraph,
     chain,

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from math import cos, sin
 
 from ..core import Block, Parameter, Port

@@ -2,10 +2,8 @@
 
 from __future__ import annotations
 
-import math
 from math import cos, sin
 
-import numpy as np
 
 from ..core import Block, Parameter, Port, as_vector
 from ..units import POSE, VELOCITY

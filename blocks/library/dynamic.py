@@ -1,0 +1,67 @@
+"""Elementary dynamic blocks: integrator (continuous), zero-order hold and delay (discrete)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..core import Block, BlockError, Parameter, Port, as_vector
+
+__all__ = ["Integrator", "ZeroOrderHold", "Delay"]
+
+
+class Integrator(Block):
+    """``dx/dt = u, y = x`` with ``x(t0) = x0``."""
+
+    outputs_are_states = True
+
+    def __init__(self, x0=0.0, size: int | None = None):
+        x0 = np.atleast_1d(np.asarray(x0, dtype=float)).ravel()
+        size = size or x0.size
+        self.x0 = as_vector(x0, size, "Integrator: x0")
+        self.n_states = size
+        self.set_ports(inputs=[Port("u", size)], outputs=[Port("y", size, depends_on=())])
+
+    def initial_state(self):
+        return self.x0.copy()
+
+    def compute_outputs(self, t, x, u):
+        return (x,)
+
+    def derivatives(self, t, x, u):
+        return u[0]
+
+
+class ZeroOrderHold(Block):
+    """Samples ``u`` every ``sample_time`` seconds and holds it: ``y(t) = u(t_k)``."""
+
+    sample_time = Parameter(None, "s", low=0.0, low_open=True)
+
+    def __init__(self, sample_time: float, size: int = 1, offset: float = 0.0):
+        self.sample_time, self.offset = float(sample_time), float(offset)
+        self.set_ports(inputs=[Port("u", size)], outputs=[Port("y", size)])
+
+    def compute_outputs(self, t, x, u):
+        return (u[0],)
+
+
+class Delay(Block):
+    """``y_k = u_{k-n}``: an n-sample delay at ``sample_time``, starting from ``x0``."""
+
+    sample_time = Parameter(None, "s", low=0.0, low_open=True)
+
+    def __init__(self, sample_time: float, n: int = 1, x0=0.0, size: int = 1):
+        if not isinstance(n, int) or n < 1:
+            raise BlockError(f"Delay: n = {n!r} must be an integer >= 1")
+        self.sample_time, self.n, self.size = float(sample_time), n, size
+        self.x0 = np.tile(as_vector(x0, size, "Delay: x0"), n)
+        self.n_dstates = n * size
+        self.set_ports(inputs=[Port("u", size)], outputs=[Port("y", size, depends_on=())])
+
+    def initial_state(self):
+        return self.x0.copy()
+
+    def compute_outputs(self, t, x, u):
+        return (x[: self.size],)
+
+    def update(self, t, xd, u):
+        return [*xd[self.size:], *u[0]]

@@ -1,0 +1,70 @@
+"""python-control's linear systems as blocks.
+
+``StateSpace(control.ss(A, B, C, D))`` is continuous when ``sys.dt == 0``
+(``dx/dt = A x + B u``) and discrete with sample time ``sys.dt`` otherwise
+(``x[k+1] = A x[k] + B u[k]``); in both ``y = C x + D u``. A
+``TransferFunction`` is realised as a state space (``control.tf2ss``).
+The output depends directly on the input only where ``D`` is non-zero.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..core import Block, BlockError, Port, as_vector
+
+__all__ = ["StateSpace", "TransferFunction"]
+
+
+class StateSpace(Block):
+    """A (MIMO) linear state-space system from python-control, continuous or discrete."""
+
+    def __init__(self, sys, x0=None, input_unit: str | None = None, output_unit: str | None = None):
+        import control
+
+        if isinstance(sys, control.TransferFunction):
+            sys = control.tf2ss(sys)
+        if not isinstance(sys, control.StateSpace):
+            raise BlockError(f"StateSpace: expected a control.StateSpace or TransferFunction, "
+                             f"got {type(sys).__name__}")
+        if sys.dt is True:
+            raise BlockError("StateSpace: a discrete system needs a numeric sample time (sys.dt is True)")
+        self.sys = sys
+        self.A, self.B, self.C, self.D = (np.asarray(m, dtype=float) for m in (sys.A, sys.B, sys.C, sys.D))
+        n, m, p = self.A.shape[0], self.B.shape[1], self.C.shape[0]
+        self.x0 = as_vector(0.0 if x0 is None else x0, n, "StateSpace: x0") if n else np.zeros(0)
+        discrete = bool(sys.dt)
+        if discrete:
+            self.sample_time, self.n_dstates = float(sys.dt), n
+        else:
+            self.n_states = n
+        feed = () if not np.any(self.D) else None
+        self.set_ports(inputs=[Port("u", m, input_unit, "input")],
+                       outputs=[Port("y", p, output_unit, "output", depends_on=feed)])
+        self._has_d = feed is None
+
+    def initial_state(self):
+        return self.x0.copy()
+
+    def compute_outputs(self, t, x, u):
+        if x is None or len(x) == 0:
+            return (self.D @ u[0],)
+        y = self.C @ x
+        return (y + self.D @ u[0] if self._has_d else y,)
+
+    def derivatives(self, t, x, u):
+        return self.A @ x + self.B @ u[0]
+
+    update = derivatives  # x[k+1] = A x[k] + B u[k]
+
+
+class TransferFunction(StateSpace):
+    """A transfer function from python-control (``control.tf``), realised as a state space."""
+
+    def __init__(self, sys, x0=None, input_unit: str | None = None, output_unit: str | None = None):
+        import control
+
+        if not isinstance(sys, control.TransferFunction):
+            raise BlockError(f"TransferFunction: expected a control.TransferFunction, got {type(sys).__name__}")
+        super().__init__(control.tf2ss(sys), x0, input_unit, output_unit)
+        self.tf = sys

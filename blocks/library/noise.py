@@ -1,0 +1,56 @@
+"""Seeded random sources whose values depend on the seed and the sample index only."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..core import Block, BlockError, Port, as_vector
+
+__all__ = ["UniformNoise"]
+
+
+class UniformNoise(Block):
+    """Bounded uniform noise in ``[low, high]`` per component, a new value every ``sample_time``.
+
+    Output ``y`` (``size``, ``unit``), held (zero-order hold) between hits ``t = offset + k Ts``.
+    The value at hit ``k`` is the ``k``-th draw of ``size`` doubles of numpy's PCG64 stream
+    seeded with ``seed`` (the generator is advanced to draw ``k * size``), scaled as
+    ``low + (high - low) r`` exactly as ``Generator.uniform`` does: it depends on ``(seed, k)``
+    only, so the same seed gives the same bits whatever the call order, restarts or step size
+    of the master, and a run that samples every hit in order sees numpy's plain stream.
+    """
+
+    def __init__(self, low=-1.0, high=1.0, size: int = 1, seed: int = 0, sample_time: float = 1e-2,
+                 offset: float = 0.0, unit: str | None = None):
+        if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or size < 1:
+            raise BlockError(f"UniformNoise: size {size!r} must be an integer >= 1")
+        self.size = int(size)
+        self.low = as_vector(low, self.size, "UniformNoise: low")
+        self.high = as_vector(high, self.size, "UniformNoise: high")
+        if not (np.all(np.isfinite(self.low)) and np.all(np.isfinite(self.high))):
+            raise BlockError(f"UniformNoise: low {self.low.tolist()} and high {self.high.tolist()} must be finite")
+        if np.any(self.high < self.low):
+            raise BlockError(f"UniformNoise: high {self.high.tolist()} must be >= low {self.low.tolist()}")
+        if not (sample_time > 0 and math.isfinite(sample_time)):
+            raise BlockError(f"UniformNoise: sample_time {sample_time!r} must be a positive number")
+        self.seed, self.sample_time, self.offset = int(seed), float(sample_time), float(offset)
+        self._range = self.high - self.low
+        self._bits = np.random.PCG64(self.seed)
+        self._state0 = self._bits.state
+        self._gen = np.random.Generator(self._bits)
+        self._next = 0
+        self.set_ports(outputs=[Port("y", self.size, unit, "bounded uniform noise", depends_on=())])
+
+    def value(self, k: int) -> np.ndarray:
+        """The output at hit ``k`` (the hit after the last one drawn is read on, not sought)."""
+        k = int(k)
+        if k != self._next:
+            self._bits.state = self._state0
+            self._bits.advance(k * self.size)
+        self._next = k + 1
+        return self.low + self._range * self._gen.random(self.size)
+
+    def compute_outputs(self, t, x, u):
+        return (self.value(max(0, round((t - self.offset) / self.sample_time))),)

@@ -1,0 +1,103 @@
+"""Signal sources: blocks with no inputs whose output is a function of time."""
+
+from __future__ import annotations
+
+import bisect
+import math
+
+import numpy as np
+
+from ..core import Block, BlockError, Port, as_vector
+
+__all__ = ["Constant", "Step", "Sine", "Clock", "FromArray"]
+
+
+class Constant(Block):
+    """``y = value`` (a scalar or a vector)."""
+
+    def __init__(self, value=1.0, unit: str | None = None):
+        v = np.atleast_1d(np.asarray(value, dtype=float)).ravel()
+        self.value = [float(a) for a in v]
+        self.set_ports(outputs=[Port("y", len(self.value), unit, "constant value")])
+
+    def compute_outputs(self, t, x, u):
+        return (self.value,)
+
+
+class Step(Block):
+    """``y = before`` for ``t < t_step``, ``after`` from ``t_step`` on."""
+
+    def __init__(self, t_step: float = 0.0, before=0.0, after=1.0, size: int = 1, unit: str | None = None):
+        self.t_step = float(t_step)
+        self.before = list(as_vector(before, size, "Step: before"))
+        self.after = list(as_vector(after, size, "Step: after"))
+        self.set_ports(outputs=[Port("y", size, unit, "step")])
+
+    def compute_outputs(self, t, x, u):
+        return (self.after if t >= self.t_step else self.before,)
+
+
+class Sine(Block):
+    """``y = bias + amplitude * sin(omega * t + phase)``, omega in rad/s."""
+
+    def __init__(self, amplitude=1.0, omega=1.0, phase=0.0, bias=0.0, unit: str | None = None):
+        self.a, self.w, self.p, self.b = (float(v) for v in (amplitude, omega, phase, bias))
+        self.set_ports(outputs=[Port("y", 1, unit, "sinusoid")])
+
+    def compute_outputs(self, t, x, u):
+        return ([self.b + self.a * math.sin(self.w * t + self.p)],)
+
+
+class Clock(Block):
+    """``y = t`` in seconds."""
+
+    outputs = (Port("y", 1, "s", "simulation time"),)
+
+    def compute_outputs(self, t, x, u):
+        return ([t],)
+
+
+class FromArray(Block):
+    """A time table as a signal: ``values`` has shape (len(time), k).
+
+    ``interpolation="linear"`` interpolates between rows, ``"hold"`` keeps the
+    last row whose time is <= t. Outside the table the end rows are held.
+
+    With ``sample_time`` the block is sampled (discrete): its output is read at
+    its hits and held between them, so a solver stage at the end of a step still
+    sees the value of the step's start, as a co-simulation master's held inputs
+    (without it, RK4's last stage at ``t_k+1`` reads the next row of a ``"hold"`` table).
+    """
+
+    def __init__(self, time, values, interpolation: str = "linear", unit: str | None = None,
+                 sample_time: float | None = None):
+        tt = np.asarray(time, dtype=float).ravel()
+        vv = np.asarray(values, dtype=float)
+        if vv.ndim == 1:
+            vv = vv[:, None]
+        if vv.ndim != 2 or vv.shape[0] != tt.size:
+            raise BlockError(f"FromArray: values of shape {np.shape(values)} do not match "
+                             f"{tt.size} time points (expected ({tt.size}, k))")
+        if tt.size < 1 or np.any(np.diff(tt) < 0):
+            raise BlockError("FromArray: time must be non-empty and non-decreasing")
+        if interpolation not in ("linear", "hold"):
+            raise BlockError(f"FromArray: interpolation {interpolation!r} is not 'linear' or 'hold'")
+        self.time = tt.tolist()
+        self.rows = [list(r) for r in vv]
+        self.linear = interpolation == "linear"
+        self.set_ports(outputs=[Port("y", vv.shape[1], unit, "tabulated signal")])
+        if sample_time is not None:
+            if not sample_time > 0:
+                raise BlockError(f"FromArray: sample_time = {sample_time!r} must be > 0 s")
+            self.sample_time, self.offset = float(sample_time), float(tt[0])
+
+    def compute_outputs(self, t, x, u):
+        tt = self.time
+        i = bisect.bisect_right(tt, t) - 1
+        if i < 0:
+            return (self.rows[0],)
+        if i >= len(tt) - 1 or not self.linear:
+            return (self.rows[i],)
+        a, b = self.rows[i], self.rows[i + 1]
+        w = (t - tt[i]) / (tt[i + 1] - tt[i])
+        return ([p + w * (q - p) for p, q in zip(a, b)],)

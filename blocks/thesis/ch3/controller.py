@@ -1,0 +1,194 @@
+"""Chapter 3's distributed formation controller: SOCA, DSMC, ADFOFTSMC as one sampled block.
+
+The laws themselves are the pure functions of :mod:`.laws`; this block holds all N
+followers and is sampled (digital), its outputs held between hits.
+
+How the controller is distributed
+---------------------------------
+Its inputs are the network bus: every follower's ``z`` and ``v`` as broadcast
+on the communication graph, and the leader's signals. Follower ``i``'s law reads
+only row ``i`` of ``L + B``: its own data, the data of the ``j`` with
+``a_ij > 0`` (CSR neighbour lists of ``A``, built once from the graph), and the
+leader's if ``b_i > 0``. No dense ``N x N`` matrix is used. DSMC and ADFOFTSMC
+need ``u = (L + B)^{-1}(b u_n + r)``; this is the set of local equations
+``u_i = (sum_j a_ij u_j + b_i u_n + r_i) / (d_i + b_i)`` (neighbours also send
+their commanded accelerations ``u_j``, exchanged within the same sample); the
+block solves that sparse system at once (a sparse LU of ``L + B`` factored once,
+which for a tree is forward substitution along the graph). The fractional
+derivative ``D^alpha e`` and the adaptive bound ``Delta_hat`` are per follower.
+:meth:`FormationController.depends_on` lists what follower ``i`` reads.
+
+Readings (see also blocks.thesis.ch3.laws):
+
+* the uncertainty ``Delta = [D_x, D_y, D_theta]`` of (3.2) enters the physical
+  model (``DynamicRobots.Delta``), uniformly distributed on [-0.025, 0.025] as
+  section 3.4 states; through (3.10) it is a much larger ``delta`` on (3.9);
+  :class:`DoubleIntegrators` takes ``delta`` directly.
+* ``D^alpha e`` is the Caputo derivative (thesis (1.3)) of order 0.78,
+  streamed by :func:`blocks.operators.fractional.fractional_operator` (``"soe"``, the fast
+  L1 rule) on the controller's sample grid; Caputo because ``e(0) != 0`` would
+  make the RL derivative infinite at ``t = 0``.
+* ``Delta_hat`` of (3.24) is a discrete state integrated by forward Euler at
+  the sample time, ``Delta_hat(0) = 0`` by default.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.linalg import splu
+
+from . import laws as cl
+from ...core import Block, BlockError, Port
+from ...operators.fractional import fractional_operator
+from .signals import network_signal
+from .topology import CommunicationGraph
+
+__all__ = ["FormationController", "CONTROLLERS"]
+
+CONTROLLERS = ("SOCA", "DSMC", "ADFOFTSMC")
+
+
+class FormationController(Block):
+    """Distributed formation law for N followers, one sampled block (see the module docstring).
+
+    ``law``: ``"SOCA"`` (:func:`~blocks.thesis.ch3.laws.soca`, kp, kv),
+    ``"DSMC"`` (:func:`~blocks.thesis.ch3.laws.dsmc_command`, lam, k),
+    ``"ADFOFTSMC"`` ((3.18)-(3.25): alpha1, alpha2, beta1, beta2, alpha, gamma,
+    switching, coupling, factor, eps, boundary_layer, bound0).
+
+    Inputs: ``z``, ``v`` (2N, the followers' broadcast states), ``z_leader``,
+    ``v_leader``, ``u_leader`` (2 each). Outputs: ``u`` (2N commanded head
+    accelerations), ``e`` (2N, formation error (3.12)), ``S`` (2N surface; 0 for
+    SOCA), ``bound`` (2N, ``Delta_hat``; the constant k for DSMC, 0 for SOCA).
+    """
+
+    def __init__(self, graph: CommunicationGraph, offsets, law: str = "ADFOFTSMC", sample_time: float = 1e-3,
+                 *, kp: float = 1.0, kv: float = 2.0, lam: float = 1.0, k: float = 1.0,
+                 alpha1: float = 0.5, alpha2: float = 1.0, beta1: int = 7, beta2: int = 9,
+                 alpha: float = cl.FRACTIONAL_ORDER, gamma: float = 10.0, bound0: float = 0.0,
+                 switching: Literal["inverse", "thesis"] = "inverse",
+                 coupling: Literal["identity", "inverse", "thesis"] = "identity", factor: float = 1.0,
+                 eps: float = 1e-6, boundary_layer: float = 0.0, fractional_method: str = "soe",
+                 definition: str = "caputo"):
+        if not isinstance(graph, CommunicationGraph):
+            raise BlockError(f"FormationController: graph must be a CommunicationGraph, got {type(graph).__name__}")
+        if law not in CONTROLLERS:
+            raise BlockError(f"FormationController: law must be one of {CONTROLLERS}, got {law!r}")
+        try:
+            graph.check_spanning_tree()
+        except ValueError as exc:
+            raise BlockError(f"FormationController ({law}): {exc}") from None
+        if not (np.isfinite(sample_time) and sample_time > 0):
+            raise BlockError(f"FormationController: sample_time = {sample_time!r} must be > 0")
+        self.graph, self.law, self.sample_time = graph, law, float(sample_time)
+        self.N = N = graph.n_followers
+        self.f = network_signal("offsets", offsets, N)
+        self.gains = dict(kp=kp, kv=kv, lam=lam, k=k, alpha1=alpha1, alpha2=alpha2, beta1=beta1,
+                          beta2=beta2, alpha=alpha, gamma=gamma, eps=eps, boundary_layer=boundary_layer,
+                          switching=switching, coupling=coupling, factor=factor)
+        # validate the gains once, through the pure laws
+        z2 = np.zeros((1, 2))
+        if law == "SOCA":
+            cl.soca(z2, z2, kp=kp, kv=kv)
+        elif law == "DSMC":
+            cl.dsmc_command(z2, z2, lam=lam, k=k, boundary_layer=boundary_layer)
+        else:
+            cl.adfoftsmc_command(z2, z2, z2, 0.0, alpha1=alpha1, alpha2=alpha2, beta1=beta1, beta2=beta2,
+                                 eps=eps, boundary_layer=boundary_layer)
+            cl.adaptive_bound_rate(np.zeros((N, 2)), gamma, graph, coupling=coupling, factor=factor)
+            if switching not in ("inverse", "thesis"):
+                raise BlockError(f"switching must be 'inverse' or 'thesis', got {switching!r}")
+        # the graph, as neighbour lists (CSR rows of A) and the pins
+        self.A = sp.csr_matrix(graph.adjacency)
+        self.b = np.asarray(graph.pinning, dtype=float).copy()
+        self.db = np.asarray(graph.adjacency.sum(axis=1), float) + self.b  # d_i + b_i
+        self.LB = (sp.diags(self.db) - self.A).tocsr()
+        self._lu = splu(self.LB.tocsc()) if law != "SOCA" else None
+        self._LBT = self.LB.T.tocsr() if coupling == "thesis" else None
+        self.alpha = float(alpha)
+        self.fractional_method, self.definition = fractional_method, definition
+        self._dop = (fractional_operator(self.alpha, self.sample_time, method=fractional_method,
+                                         definition=definition) if law == "ADFOFTSMC" else None)
+        self.bound0 = float(bound0)
+        self.n_dstates = 2 * N if law == "ADFOFTSMC" else 0
+        self.set_ports(
+            inputs=[Port("z", 2 * N, "m", "followers' head positions (network bus)"),
+                    Port("v", 2 * N, "m/s", "followers' head velocities (network bus)"),
+                    Port("z_leader", 2, "m"), Port("v_leader", 2, "m/s"), Port("u_leader", 2, "m/s2")],
+            outputs=[Port("u", 2 * N, "m/s2", "commanded head accelerations"),
+                     Port("e", 2 * N, "m", "formation error (3.12)"),
+                     Port("S", 2 * N, None, "sliding surface"),
+                     Port("bound", 2 * N, None, "switching gain Delta_hat")])
+        self._S = np.zeros((N, 2))
+
+    # -- locality ---------------------------------------------------------------
+    def depends_on(self, i: int) -> dict:
+        """What follower ``i``'s law reads: its neighbours ``j`` (``a_ij > 0``), whether it is
+        pinned (reads the leader), and, for DSMC/ADFOFTSMC, the neighbours' commanded ``u_j``."""
+        nb = self.graph.neighbours(i)
+        return {"neighbours": nb, "pinned": bool(self.b[i] > 0),
+                "neighbour_inputs": nb if self.law != "SOCA" else ()}
+
+    def initial_state(self):
+        return np.full(self.n_dstates, self.bound0)
+
+    def start(self, t0):
+        if self._dop is not None:
+            self._dop.reset()
+        self._S = np.zeros((self.N, 2))
+
+    # -- the law ------------------------------------------------------------------
+    def errors(self, z, v, zl, vl):
+        """(3.12)-(3.13) from neighbour data: ``e_i = (d_i + b_i)(z_i - f_i) - sum_j a_ij (z_j - f_j) - b_i z_n``."""
+        zf = z - self.f
+        e = self.db[:, None] * zf - self.A @ zf - self.b[:, None] * zl
+        ed = self.db[:, None] * v - self.A @ v - self.b[:, None] * vl
+        return e, ed
+
+    def _solve(self, r, un):
+        """u = (L + B)^{-1}(b u_n + r): the local equations u_i = (sum a_ij u_j + b_i u_n + r_i)/(d_i + b_i)."""
+        return self._lu.solve(r + self.b[:, None] * un)
+
+    def compute_outputs(self, t, xd, u):
+        N, g = self.N, self.gains
+        z = np.asarray(u[0], dtype=float).reshape(N, 2)
+        v = np.asarray(u[1], dtype=float).reshape(N, 2)
+        zl, vl, ul = (np.asarray(a, dtype=float) for a in u[2:5])
+        e, ed = self.errors(z, v, zl, vl)
+        if self.law == "SOCA":
+            out = cl.soca(e, ed, kp=g["kp"], kv=g["kv"])
+            S = np.zeros_like(e)
+            K = S
+        elif self.law == "DSMC":
+            S = cl.dsmc_surface(e, ed, lam=g["lam"])
+            out = self._solve(cl.dsmc_command(e, ed, lam=g["lam"], k=g["k"],
+                                              boundary_layer=g["boundary_layer"]), ul)
+            K = np.full_like(e, g["k"])
+        else:
+            K = np.asarray(xd, dtype=float).reshape(N, 2)
+            dae = self._dop.step(e)
+            S = cl.adfoftsmc_surface(e, dae, alpha1=g["alpha1"], alpha2=g["alpha2"], beta1=g["beta1"],
+                                     beta2=g["beta2"])
+            kw = dict(alpha1=g["alpha1"], alpha2=g["alpha2"], beta1=g["beta1"], beta2=g["beta2"],
+                      eps=g["eps"], boundary_layer=g["boundary_layer"])
+            if g["switching"] == "inverse":
+                out = self._solve(cl.adfoftsmc_command(e, ed, S, K, **kw), ul)
+            else:
+                out = self._solve(cl.adfoftsmc_command(e, ed, S, 0.0 * K, **kw), ul)
+                out = out - K * cl.saturated_sign(S, g["boundary_layer"])
+            self._S = S
+        return out.ravel(), e.ravel(), S.ravel(), np.array(K, dtype=float).ravel()
+
+    def update(self, t, xd, u):
+        g = self.gains
+        K = np.asarray(xd, dtype=float)
+        A = np.abs(self._S)
+        if g["coupling"] == "inverse":
+            A = self._lu.solve(A)
+        elif g["coupling"] == "thesis":
+            A = self.LB @ A
+        rate = g["factor"] * g["gamma"] * A
+        return K + self.sample_time * rate.ravel()

@@ -1,0 +1,21 @@
+"""The benchmarks of ``python -m diagrams bench``: each module times one thing against a baseline
+run in the same process and prints a table of ratios (machines differ by 2-4x; ratios travel).
+
+* :mod:`.unicycle`    the master against hand-written pure-Python and numpy RK4 loops;
+* :mod:`.fractional`  accuracy and cost per step of the fractional operators;
+* :mod:`.predictive`  cost per sample of chapter 4's discrete laws;
+* :mod:`.formation`   chapter 3's formation of 10 to 1000 robots against a numpy loop;
+* :mod:`.sweep`       a sweep on dask.distributed against a serial loop (``python -m diagrams.bench.sweep``).
+"""
+
+__all__ = ["run"]
+
+
+def run() -> None:
+    """Print every benchmark table but the sweep's (the command line's ``bench``)."""
+    from . import formation, fractional, predictive, unicycle
+
+    for i, mod in enumerate((unicycle, fractional, predictive, formation)):
+        if i:
+            print()
+        mod.print_table()

@@ -1,0 +1,125 @@
+"""Benchmarks printed by ``python -m diagrams bench``.
+
+The master's cost against hand-written loops of the same closed loop: a unicycle
+(x' = v cos th, y' = v sin th, th' = w) tracking a point on the unit circle with
+e = R(th)(q_r - q); v = v_r cos e_th + 2 e_x; w = w_r + v_r (5 e_y + 2 sin e_th),
+from q0 = (0.5, -0.5, 0), T = 20 s, RK4, dt = 1 ms, run three ways in one process.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+__all__ = ["unicycle_rows", "run"]
+
+Q0 = (0.5, -0.5, 0.0)
+
+
+def unicycle_diagram():
+    from blocks.robots.tracking import TrackingLaw
+    from blocks.robots.unicycle import Unicycle
+    from blocks.robots.trajectories import Circle
+
+    from ..graph import Diagram
+
+    d = Diagram("unicycle tracking")
+    d.add("ref", Circle(radius=1.0, omega=1.0))
+    d.add("law", TrackingLaw(kx=2.0, ky=5.0, kth=2.0))
+    d.add("robot", Unicycle(q0=Q0))
+    d.connect("ref.q", "law.q_r")
+    d.connect("ref.U", "law.U_r")
+    d.connect("robot.q", "law.q")
+    d.connect("law.U", "robot.U")
+    return d
+
+
+def _f_python(t, x, y, th):
+    xr, yr, thr = math.cos(t), math.sin(t), t + math.pi / 2
+    c, s = math.cos(th), math.sin(th)
+    dx, dy = xr - x, yr - y
+    ex, ey, eth = c * dx + s * dy, -s * dx + c * dy, thr - th
+    v = math.cos(eth) + 2.0 * ex
+    w = 1.0 + (5.0 * ey + 2.0 * math.sin(eth))
+    return v * c, v * s, w
+
+
+def pure_python_loop(t_end=20.0, dt=1e-3):
+    x, y, th = Q0
+    f, hh = _f_python, dt / 2
+    for k in range(round(t_end / dt)):
+        t = k * dt
+        a1, b1, c1 = f(t, x, y, th)
+        a2, b2, c2 = f(t + hh, x + hh * a1, y + hh * b1, th + hh * c1)
+        a3, b3, c3 = f(t + hh, x + hh * a2, y + hh * b2, th + hh * c2)
+        a4, b4, c4 = f((k + 1) * dt, x + dt * a3, y + dt * b3, th + dt * c3)
+        x += dt / 6 * (a1 + 2 * (a2 + a3) + a4)
+        y += dt / 6 * (b1 + 2 * (b2 + b3) + b4)
+        th += dt / 6 * (c1 + 2 * (c2 + c3) + c4)
+    return np.array([x, y, th])
+
+
+def _f_numpy(t, q):
+    qr = np.array([np.cos(t), np.sin(t), t + np.pi / 2])
+    c, s = np.cos(q[2]), np.sin(q[2])
+    R = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+    e = R @ (qr - q)
+    v = np.cos(e[2]) + 2.0 * e[0]
+    w = 1.0 + (5.0 * e[1] + 2.0 * np.sin(e[2]))
+    return np.array([v * c, v * s, w])
+
+
+def numpy_loop(t_end=20.0, dt=1e-3):
+    q = np.array(Q0, dtype=float)
+    for k in range(round(t_end / dt)):
+        t = k * dt
+        k1 = _f_numpy(t, q)
+        k2 = _f_numpy(t + dt / 2, q + dt / 2 * k1)
+        k3 = _f_numpy(t + dt / 2, q + dt / 2 * k2)
+        k4 = _f_numpy((k + 1) * dt, q + dt * k3)
+        q = q + dt / 6 * (k1 + 2 * (k2 + k3) + k4)
+    return q
+
+
+def diagram_run(t_end=20.0, dt=1e-3):
+    from ..master import simulate
+
+    res = simulate(unicycle_diagram(), t_end=t_end, dt=dt, log_interval=dt)
+    return res["robot.q"][-1]
+
+
+def _best(fn, repeat):
+    best, out = math.inf, None
+    for _ in range(repeat):
+        t = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t)
+    return best, out
+
+
+def unicycle_rows(repeat: int = 3, t_end: float = 20.0):
+    """Wall time (best of ``repeat``) and final state of each way of running the loop."""
+    ways = [("diagram through the master", lambda: diagram_run(t_end)),
+            ("hand-written pure-Python RK4", lambda: pure_python_loop(t_end)),
+            ("hand-written numpy RK4", lambda: numpy_loop(t_end))]
+    rows = []
+    for name, fn in ways:
+        wall, q = _best(fn, repeat)
+        rows.append({"way": name, "seconds": wall, "final": np.asarray(q, dtype=float)})
+    ref = rows[1]["seconds"]
+    for r in rows:
+        r["ratio_to_pure_python"] = r["seconds"] / ref
+        r["max_state_difference"] = float(np.max(np.abs(r["final"] - rows[1]["final"])))
+    return rows
+
+
+def print_table() -> None:
+    """Print the unicycle-loop table."""
+    rows = unicycle_rows()
+    print("Unicycle tracking the unit circle, T = 20 s, RK4, dt = 1 ms (20000 steps), logging every step")
+    print(f"{'way':34s} {'wall [s]':>9s} {'x pure-Py':>9s} {'final-state diff':>17s}")
+    for r in rows:
+        print(f"{r['way']:34s} {r['seconds']:9.3f} {r['ratio_to_pure_python']:9.2f} "
+              f"{r['max_state_difference']:17.2e}")

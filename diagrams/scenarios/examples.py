@@ -1,0 +1,65 @@
+"""Example scenarios built from the basic blocks (not from the thesis)."""
+
+from __future__ import annotations
+
+import control
+import numpy as np
+
+from blocks import StateSpace, Step, Sum, TransferFunction
+
+from .. import metrics as m
+from ..graph import Diagram
+from ..plots import plot_signals
+from .registry import Scenario, register
+
+__all__ = ["pid_mass_spring_damper"]
+
+
+def pid_mass_spring_damper(p: dict) -> Diagram:
+    """Unit step on a mass-spring-damper ``m x'' + c x' + k x = F`` under a PID with derivative filter.
+
+    ``C(s) = Kp + Ki/s + Kd s/(tau s + 1)``.
+    """
+    d = Diagram("PID on a mass-spring-damper")
+    d.add("ref", Step(t_step=p["t_step"], after=p["setpoint"], unit="m"))
+    d.add("err", Sum("+-"))
+    pid = control.tf([p["kp"]], [1]) + control.tf([p["ki"]], [1, 0]) + control.tf([p["kd"], 0], [p["tau"], 1])
+    d.add("pid", TransferFunction(pid, input_unit="m", output_unit="N"))
+    plant = control.tf2ss(control.tf([1.0], [p["mass"], p["damping"], p["stiffness"]]))
+    d.add("plant", StateSpace(plant, input_unit="N", output_unit="m"))
+    d.connect("ref.y", "err.u1")
+    d.connect("plant.y", "err.u2")
+    d.connect("err.y", "pid.u")
+    d.connect("pid.y", "plant.u")
+    return d
+
+
+def _build(p):
+    sim = dict(t_end=p["t_end"], dt=p["dt"])
+    return {"PID": (pid_mass_spring_damper(p), sim)}
+
+
+def _metrics(p, results):
+    res = results["PID"]
+    e = res["err.y"]
+    y = res["plant.y"][:, 0]
+    idx = m.indices(res.time, e, ("IAE", "ITAE", "ISE", "ITSE"))
+    return {"variants": {"PID": {
+        **{k: {"e": float(v[0])} for k, v in idx.items()},
+        "overshoot_percent": float(100 * (y.max() - p["setpoint"]) / p["setpoint"]),
+        "final_error": float(e[-1, 0]),
+    }}}
+
+
+def _figures(p, results, out):
+    return [plot_signals(results, "plant.y", out / "position.png", ["x [m]"], "Step response"),
+            plot_signals(results, "pid.y", out / "force.png", ["F [N]"], "Control force")]
+
+
+register(Scenario(
+    name="examples.pid_msd",
+    description="PID position control of a mass-spring-damper (unit step)",
+    defaults=dict(mass=1.0, damping=0.5, stiffness=2.0, kp=20.0, ki=10.0, kd=4.0, tau=0.05,
+                  setpoint=1.0, t_step=0.0, t_end=10.0, dt=1e-3),
+    build=_build, metrics=_metrics, figures=_figures,
+))

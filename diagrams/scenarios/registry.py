@@ -1,0 +1,137 @@
+"""The scenario registry: a named, parametrised set of diagrams with its metrics and figures.
+
+It imports nothing of the scenarios themselves: the package (``diagrams.scenarios``) imports
+the registering modules (``examples``, ``thesis``) after it.
+
+A scenario's parameters live in one dictionary (``Scenario.defaults``) that a
+user reads and overrides from Python (``run_scenario(name, overrides)``) or
+from the command line (``--set name=value``). Each variant is one diagram and
+one :func:`~diagrams.simulate` call.
+"""
+
+from __future__ import annotations
+
+import ast
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+from ..master import simulate
+
+__all__ = ["Scenario", "register", "get", "names", "run_scenario", "parse_overrides", "ScenarioError", "jsonable"]
+
+
+class ScenarioError(ValueError):
+    """Unknown scenario or parameter, or a malformed override."""
+
+
+@dataclass
+class Scenario:
+    """``build(params) -> {variant: Diagram}``; ``metrics(params, results) -> dict``;
+    ``figures(params, results, out_dir) -> [paths]``. ``thesis`` holds the
+    thesis' own numbers in the shape of ``metrics``' ``variants``, if any."""
+
+    name: str
+    description: str
+    defaults: dict
+    build: Callable
+    metrics: Callable | None = None
+    figures: Callable | None = None
+    thesis: dict = field(default_factory=dict)
+    readings: dict = field(default_factory=dict)
+
+    def params(self, overrides: dict | None = None) -> dict:
+        p = dict(self.defaults)
+        for k, v in (overrides or {}).items():
+            if k not in p:
+                raise ScenarioError(f"scenario {self.name!r} has no parameter {k!r}; "
+                                    f"parameters: {', '.join(sorted(p))}")
+            p[k] = v
+        return p
+
+
+_REGISTRY: dict[str, Scenario] = {}
+
+
+def register(scenario: Scenario) -> Scenario:
+    if scenario.name in _REGISTRY:
+        raise ScenarioError(f"scenario {scenario.name!r} is registered twice")
+    _REGISTRY[scenario.name] = scenario
+    return scenario
+
+
+def names() -> list[str]:
+    return sorted(_REGISTRY)
+
+
+def get(name: str) -> Scenario:
+    if name not in _REGISTRY:
+        raise ScenarioError(f"unknown scenario {name!r}; registered: {', '.join(sorted(_REGISTRY))}")
+    return _REGISTRY[name]
+
+
+def parse_overrides(items) -> dict:
+    """``["k=2", "mode='fast'", "gains=[1, 2]"]`` -> dict (Python literals; bare words are strings)."""
+    out = {}
+    for item in items or ():
+        key, eq, text = item.partition("=")
+        if not eq or not key.strip():
+            raise ScenarioError(f"--set {item!r} must be written name=value")
+        try:
+            value = ast.literal_eval(text.strip())
+        except (ValueError, SyntaxError):
+            value = text.strip()
+        out[key.strip()] = value
+    return out
+
+
+def run_scenario(name: str, overrides: dict | None = None, out_dir=None, figures: bool = True,
+                 progress=None) -> dict:
+    """Run every variant; return ``{"params", "results", "metrics"}`` and write files to ``out_dir``.
+
+    Files: ``result.csv`` (or ``result_<variant>.csv`` for several variants),
+    ``metrics.json``, and the scenario's PNG figures.
+    """
+    sc = get(name)
+    params = sc.params(overrides)
+    variants = sc.build(params)
+    results = {}
+    for vname, (diagram, sim) in variants.items():
+        results[vname] = simulate(diagram, **sim)
+        if progress:
+            progress(vname)
+    metrics = {"scenario": name, "parameters": jsonable(params)}
+    if sc.metrics:
+        metrics.update(sc.metrics(params, results))
+    if sc.thesis:
+        metrics["thesis"] = sc.thesis
+    if sc.readings:
+        metrics["readings"] = sc.readings
+    paths = []
+    if out_dir is not None:
+        out = Path(out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        for vname, res in results.items():
+            fname = "result.csv" if len(results) == 1 else f"result_{vname}.csv"
+            paths.append(res.to_csv(out / fname))
+        (out / "metrics.json").write_text(json.dumps(jsonable(metrics), indent=2) + "\n")
+        paths.append(out / "metrics.json")
+        if figures and sc.figures:
+            paths += sc.figures(params, results, out)
+    return {"params": params, "results": results, "metrics": metrics, "files": paths}
+
+
+def jsonable(obj):
+    """``obj`` with numpy arrays and scalars turned into lists and plain numbers (for JSON)."""
+    import numpy as np
+
+    if isinstance(obj, dict):
+        return {str(k): jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return jsonable(obj.tolist())
+    if isinstance(obj, (np.floating, np.integer)):
+        return obj.item()
+    return obj
