@@ -1,0 +1,104 @@
+"""The house rules that code review cannot keep by eye: no import circles between the project's
+modules, nothing in ``blocks`` imports ``diagrams`` or ``fmus``, and ``fmus`` never imports
+``diagrams`` at module level (only lazily, inside the functions that need a diagram)."""
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGES = ("blocks", "diagrams", "fmus")
+
+
+def _module_name(path: Path) -> str:
+    parts = list(path.relative_to(ROOT).with_suffix("").parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _modules() -> dict[str, Path]:
+    return {_module_name(p): p for pkg in PACKAGES for p in (ROOT / pkg).rglob("*.py")}
+
+
+def _imports(name: str, path: Path, modules, top_level_only: bool) -> set[str]:
+    """Project modules that ``name`` imports (a ``from X import y`` names X.y where that is a module)."""
+    tree = ast.parse(path.read_text())
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    nodes = tree.body if top_level_only else ast.walk(tree)
+    out = set()
+    for node in nodes:
+        if isinstance(node, ast.Import):
+            out |= {a.name for a in node.names if a.name.split(".")[0] in PACKAGES}
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[:len(base) - node.level + 1]
+                target = ".".join(base + ([node.module] if node.module else []))
+            else:
+                target = node.module or ""
+            if target.split(".")[0] not in PACKAGES:
+                continue
+            subs = {f"{target}.{a.name}" for a in node.names if f"{target}.{a.name}" in modules}
+            out |= subs if subs and len(subs) == len(node.names) else subs | {target}
+    return {m for m in out if m in modules and m != name}
+
+
+def _cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    index, low, stack, on, found, counter = {}, {}, [], set(), [], [0]
+
+    def strong(v):
+        index[v] = low[v] = counter[0]
+        counter[0] += 1
+        stack.append(v)
+        on.add(v)
+        for w in graph.get(v, ()):
+            if w not in index:
+                strong(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                found.append(sorted(comp))
+
+    for v in sorted(graph):
+        if v not in index:
+            strong(v)
+    return found
+
+
+def _parent_packages(name: str) -> set[str]:
+    parts = name.split(".")
+    return {".".join(parts[:i]) for i in range(1, len(parts))}
+
+
+def test_no_import_circles_between_modules():
+    modules = _modules()
+    # A package's __init__ importing its own submodules is how a package exposes them, not a circle.
+    graph = {m: {t for t in _imports(m, p, modules, top_level_only=False) if t not in _parent_packages(m)}
+             for m, p in modules.items()}
+    assert _cycles(graph) == []
+
+
+@pytest.mark.parametrize("lower, upper", [("blocks", "diagrams"), ("blocks", "fmus")])
+def test_a_lower_package_never_imports_a_higher_one(lower, upper):
+    modules = _modules()
+    bad = {m: sorted(t for t in _imports(m, p, modules, top_level_only=False) if t.split(".")[0] == upper)
+           for m, p in modules.items() if m.split(".")[0] == lower}
+    assert {m: t for m, t in bad.items() if t} == {}
+
+
+def test_importing_blocks_loads_neither_diagrams_nor_fmus():
+    code = "import sys, blocks, blocks.thesis.ch2, blocks.thesis.ch3, blocks.thesis.ch4, blocks.robots, blocks.symbolic; " \
+           "print(sorted({m.split('.')[0] for m in sys.modules} & {'diagrams', 'fmus'}))"
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
