@@ -1,8 +1,8 @@
 """Diagrams: wiring blocks, the master scheduler, results, the thesis scenarios and their sweeps."""
 
-from .graph import AlgebraicLoopError, Diagram, DiagramError
-from .compile import compile_diagram
-from .master import SimulationError, simulate
+from .errors import AlgebraicLoopError, DiagramError, SimulationError
+from .graph import Diagram
+from .engine import compile_diagram, simulate
 from .results import Result
 from . import metrics, sweep
 

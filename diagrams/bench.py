@@ -84,7 +84,7 @@ def numpy_loop(t_end=20.0, dt=1e-3):
 
 
 def diagram_run(t_end=20.0, dt=1e-3):
-    from .master import simulate
+    from .engine import simulate
 
     res = simulate(unicycle_diagram(), t_end=t_end, dt=dt, log_interval=dt)
     return res["robot.q"][-1]

@@ -106,7 +106,7 @@ def numpy_loop(n, T, dt=1e-3, seed=0):
 def rows(T: float = 10.0, sizes=(10, 100, 1000), dt: float = 1e-3) -> list[dict]:
     """One dict per N: seconds per robot-step for the diagram and the numpy loop, their ratio,
     and the largest difference of the final states."""
-    from .master import simulate
+    from .engine import simulate
 
     out = []
     for n in sizes:

@@ -12,19 +12,9 @@ from dataclasses import dataclass, field
 
 from blocks.core import Block, Port
 
-__all__ = ["Diagram", "DiagramError", "AlgebraicLoopError", "Flat", "flatten", "sccs"]
+from .errors import DiagramError
 
-
-class DiagramError(ValueError):
-    """The diagram is wired wrongly; the message names the blocks and ports."""
-
-
-class AlgebraicLoopError(DiagramError):
-    """An algebraic loop that cannot be solved; ``blocks`` names its blocks."""
-
-    def __init__(self, message, blocks=()):
-        super().__init__(message)
-        self.blocks = tuple(blocks)
+__all__ = ["Diagram", "Flat", "flatten", "sccs"]
 
 
 def _unit(u):

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
-from .master import simulate
+from .engine import simulate
 
 __all__ = ["Scenario", "register", "get", "names", "run_scenario", "parse_overrides", "ScenarioError"]
 

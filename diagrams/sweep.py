@@ -53,7 +53,7 @@ from pathlib import Path
 import numpy as np
 
 from . import scenarios
-from .master import simulate
+from .engine import simulate
 
 __all__ = ["sweep", "summarize", "run_one", "flatten", "parse_grid", "plan", "SweepError"]
 

@@ -27,6 +27,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import SimulationError
+
 __all__ = ["fixed_step_hybrid", "scipy_hybrid", "has_events"]
 
 _NONE = np.zeros(0)
@@ -233,7 +235,6 @@ def scipy_hybrid(c, x, t0, dt, n, every, method, rtol, atol, rows, times):
                 if solver is not None:
                     msg = solver.step()
                     if solver.status == "failed":
-                        from .master import SimulationError
                         raise SimulationError(f"solver {method} failed at t = {solver.t:g} s: {msg}")
                     t_new, x_new, dense = solver.t, solver.y, solver.dense_output()
                 z_new = hy.indicators(t_new, x_new)

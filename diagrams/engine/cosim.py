@@ -32,7 +32,8 @@ from __future__ import annotations
 
 import inspect
 
-from .graph import DiagramError, sccs
+from ..errors import DiagramError
+from ..graph import sccs
 
 __all__ = ["Coupling", "COUPLINGS", "EXTRAPOLATIONS"]
 

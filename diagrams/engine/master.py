@@ -7,7 +7,7 @@ Per communication point ``t_k = t0 + k dt`` (never accumulated, so no drift):
    block's outputs are evaluated in feedthrough order; signals are logged;
 2. discrete states are updated and co-simulation blocks step from ``t_k`` by
    their own period, Gauss-Seidel or Jacobi, inputs held or extrapolated
-   (:mod:`diagrams.cosim`);
+   (:mod:`diagrams.engine.cosim`);
 3. the continuous states of all blocks are integrated together, as one ODE,
    over ``[t_k, t_k + dt]``: fixed-step ``"rk4"`` (the default; every stage
    re-evaluates the feedthrough graph, so fourth order holds across blocks) or
@@ -17,7 +17,7 @@ Per communication point ``t_k = t0 + k dt`` (never accumulated, so no drift):
 
 Hybrid blocks (model-exchange FMUs, or native blocks with events) have their
 time, state and step events located and handled inside the steps, the
-communication grid kept (:mod:`diagrams.events`).
+communication grid kept (:mod:`diagrams.engine.events`).
 
 A non-finite state stops the run: :class:`SimulationError` names the block, the
 port and the time, and carries the result up to the last finite point.
@@ -32,22 +32,16 @@ import numpy as np
 
 from blocks.core import TerminateSimulation
 
+from ..errors import DiagramError, SimulationError
+from ..graph import Diagram
+from ..results import Result
 from .compile import compile_diagram
-from .graph import Diagram, DiagramError
-from .results import Result
+from .events import fixed_step_hybrid, has_events, scipy_hybrid
 
-__all__ = ["simulate", "SimulationError", "FIXED_STEP"]
+__all__ = ["simulate", "FIXED_STEP", "SCIPY_METHODS"]
 
 FIXED_STEP = ("rk4", "euler")
 SCIPY_METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
-
-
-class SimulationError(RuntimeError):
-    """A run stopped; ``result`` holds what was computed up to the failure."""
-
-    def __init__(self, message: str, result: Result | None = None, time: float | None = None):
-        super().__init__(message)
-        self.result, self.time = result, time
 
 
 def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver: str = "rk4",
@@ -61,8 +55,8 @@ def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver:
     ``rtol``/``atol`` apply to the SciPy solvers only. ``coupling``
     (``"gauss-seidel"`` or ``"jacobi"``) and ``extrapolation`` (``"hold"`` or
     ``"linear"``) say how co-simulation blocks step, and ``cosim_iterations`` how often each
-    communication step is redone from the blocks' saved states (:mod:`diagrams.cosim`).
-    Hybrid blocks (model-exchange FMUs) have their events handled (:mod:`diagrams.events`).
+    communication step is redone from the blocks' saved states (:mod:`diagrams.engine.cosim`).
+    Hybrid blocks (model-exchange FMUs) have their events handled (:mod:`diagrams.engine.events`).
     """
     if solver not in FIXED_STEP + SCIPY_METHODS:
         raise DiagramError(f"unknown solver {solver!r}; choose one of {', '.join(FIXED_STEP + SCIPY_METHODS)}")
@@ -84,8 +78,6 @@ def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver:
     try:
         try:
             x = compiled.reset(float(t0))
-            from .events import fixed_step_hybrid, has_events, scipy_hybrid
-
             if compiled.hybrid and has_events(compiled):
                 run = fixed_step_hybrid if solver in FIXED_STEP else scipy_hybrid
             else:
@@ -125,7 +117,7 @@ def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver:
 
 
 def _keep_row(exc, rows, times):
-    """The signals of the point a block raised while advancing from (see compile.py)."""
+    """The signals of the point a block raised while advancing from (see diagrams.engine.compile)."""
     row = getattr(exc, "diagram_row", None)
     if row is not None and (not times or row[0] > times[-1]):
         times.append(row[0])

@@ -18,9 +18,9 @@ more:
     what the derivatives need.
 
 With co-simulation blocks, ``cs_inputs<j>(t, x)`` gives block ``j``'s inputs
-from the held outputs (for :mod:`diagrams.cosim`'s Gauss-Seidel and
+from the held outputs (for :mod:`diagrams.engine.cosim`'s Gauss-Seidel and
 extrapolation); with hybrid blocks, ``probe(t, x)`` gives their inputs at a
-point inside a step (for :mod:`diagrams.events`). A block that
+point inside a step (for :mod:`diagrams.engine.events`). A block that
 ``splits_outputs`` has its input-free outputs evaluated in a node of their own
 ahead of its inputs (FMI's per-output dependencies).
 
@@ -35,7 +35,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from blocks.core import Block
-from .graph import AlgebraicLoopError, Diagram, DiagramError, flatten, sccs
+from ..errors import AlgebraicLoopError, DiagramError
+from ..graph import Diagram, flatten, sccs
 
 __all__ = ["Compiled", "compile_diagram", "ARRAY_MODE_STATES"]
 
@@ -435,7 +436,7 @@ def compile_diagram(diagram: Diagram, dt: float, coupling: str = "gauss-seidel",
     """Flatten, validate, order and generate code for ``diagram`` at master step ``dt``.
 
     ``coupling``, ``extrapolation`` and ``cosim_iterations`` (tolerance ``cosim_tolerance``) say
-    how co-simulation blocks step (:mod:`diagrams.cosim`).
+    how co-simulation blocks step (:mod:`diagrams.engine.cosim`).
     """
     from .cosim import COUPLINGS, EXTRAPOLATIONS
 
