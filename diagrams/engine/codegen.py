@@ -1,0 +1,256 @@
+"""The generated code of a compiled diagram: one small emitter per kind of node.
+
+:func:`generate` writes, for a :class:`~diagrams.engine.compile.Compiled` diagram, the
+straight-line Python of
+
+``major(t, k, x, advance) -> (signals, dxdt)``
+    at the communication point ``t = t0 + k dt``: discrete and co-simulation
+    blocks with a hit at step ``k`` recompute their outputs (held until their
+    next hit), every output is evaluated in order, the continuous derivatives are
+    computed, and, if ``advance``, the discrete states are updated and the
+    co-simulation blocks stepped (``COSIM``, :mod:`diagrams.engine.cosim`);
+``stage(t, x) -> dxdt``
+    a solver stage: continuous blocks only (discrete outputs are held), pruned to
+    what the derivatives need;
+``rk4_step(t0, dt, k, x, k1)``
+    (list mode only) one classical RK4 step with the stages inlined;
+``cs_inputs<j>(t, x)``, ``probe(t, x)``
+    the inputs of co-simulation block ``j``, of the hybrid blocks, from the held outputs.
+
+Every block method is bound as a global of the generated module (``out<i>``, ``der<i>``,
+``upd<i>``, ``loop<k>``) and every signal is a local ``s<i>``, so a solver stage costs one
+Python call per block and nothing more.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .loops import LoopSolver
+
+__all__ = ["generate", "hit_test"]
+
+
+def hit_test(period: int, offset: int) -> str:
+    """Source of the test "master step ``k`` is a sample hit" of a block hit every ``period``
+    steps from step ``offset`` on."""
+    return f"k >= {offset} and (k - {offset}) % {period} == 0" if (period, offset) != (1, 0) else "k >= 0"
+
+
+def _indent(lines, depth=1):
+    return ["    " * depth + ln for ln in lines]
+
+
+class _Emitter:
+    """The text of the generated functions, and the namespace they run in (``ns``)."""
+
+    def __init__(self, c):
+        self.c = c
+        self.ns: dict = {"np": np}
+        self.idx = {b: i for i, b in enumerate(c.blocks)}
+        self.loops: dict[int, LoopSolver] = {}
+
+    # -- names -------------------------------------------------------------------------------
+    def sig(self, b, p):
+        return f"s{self.c.sig_index[(b, p)]}"
+
+    def inputs_of(self, b):
+        parts = [self.sig(*self.c.connections[(b, p.name)]) for p in self.c.blocks[b].inputs]
+        return "(" + "".join(p + ", " for p in parts) + ")"
+
+    def outs_of(self, b):
+        return "".join(self.sig(b, p.name) + ", " for p in self.c.blocks[b].outputs)
+
+    def xs(self, b):
+        a, c = self.c.state_slice[b]
+        return "x" if (a, c) == (0, self.c.n_states) else f"x[{a}:{c}]"
+
+    def hit(self, b):
+        return hit_test(*self.c.timing[b])
+
+    # -- one emitter per kind of node ----------------------------------------------------------
+    def block_node(self, b, in_stage):
+        """A block's outputs: sampled (held), the states themselves, or computed."""
+        blk, i = self.c.blocks[b], self.idx[b]
+        self.ns[f"out{i}"] = blk.compute_outputs
+        if not blk.outputs:
+            return []
+        if blk.sample_time is not None:
+            return self.sampled_node(b, in_stage)
+        if blk.n_states and blk.outputs_are_states and len(blk.outputs) == 1:
+            return [f"{self.outs_of(b)}= {self.xs(b)},"]
+        x = self.xs(b) if blk.n_states else "None"
+        u = self.inputs_of(b) if blk.feedthrough else "None"
+        return [f"{self.outs_of(b)}= out{i}(t, {x}, {u})"]
+
+    def sampled_node(self, b, in_stage):
+        """A sampled block's outputs: recomputed at its hits (major pass only), else held."""
+        blk, i = self.c.blocks[b], self.idx[b]
+        if in_stage:
+            return [f"{self.outs_of(b)}= H[{i}]"]
+        xd = f"XD[{i}]" if blk.n_dstates else "None"
+        u = self.inputs_of(b) if blk.feedthrough else "None"
+        return [f"if {self.hit(b)}:", f"    H[{i}] = out{i}(t, {xd}, {u})", f"{self.outs_of(b)}= H[{i}]"]
+
+    def input_free_node(self, b, in_stage):
+        """The outputs of a block that ``splits_outputs`` that depend on no input, evaluated
+        without its inputs, ahead of them."""
+        blk, i = self.c.blocks[b], self.idx[b]
+        picks = [(self.sig(b, p.name), j) for j, p in enumerate(blk.outputs) if p.name in self.c.pre[b]]
+        if blk.sample_time is not None:
+            lines = []
+            if not in_stage:
+                xd = f"XD[{i}]" if blk.n_dstates else "None"
+                lines = [f"if {self.hit(b)}:", f"    H[{i}] = out{i}(t, {xd}, None)"]
+            return lines + [f"{s} = H[{i}][{j}]" for s, j in picks]
+        x = self.xs(b) if blk.n_states else "None"
+        return [f"r{i} = out{i}(t, {x}, None)"] + [f"{s} = r{i}[{j}]" for s, j in picks]
+
+    def loop_node(self, k, comp):
+        """An algebraic loop: its blocks' outputs from a :class:`LoopSolver` (one per loop)."""
+        c = self.c
+        if k not in self.loops:
+            ext = sorted({c.connections[(b, p.name)] for b in comp for p in c.blocks[b].inputs
+                          if c.connections[(b, p.name)][0] not in comp}, key=lambda s: c.sig_index[s])
+            self.loops[k] = self.ns[f"loop{k}"] = LoopSolver(c, comp, ext)
+        outs = "".join(self.sig(b, p.name) + ", " for b in comp for p in c.blocks[b].outputs)
+        args = "(" + "".join(self.sig(*s) + ", " for s in self.loops[k].ext) + ")"
+        return [f"{outs}= loop{k}(t, x, {args})"]
+
+    def body(self, in_stage, needed):
+        """Every node in order (only those of the ``needed`` blocks, if given)."""
+        lines = []
+        for k, (comp, loop) in enumerate(self.c.components):
+            if needed is not None and not any((b[1] if isinstance(b, tuple) else b) in needed for b in comp):
+                continue
+            if loop:
+                lines += self.loop_node(k, comp)
+            elif isinstance(comp[0], tuple):
+                lines += self.input_free_node(comp[0][1], in_stage)
+            else:
+                lines += self.block_node(comp[0], in_stage)
+        return lines
+
+    def derivatives(self):
+        """``dx``: every continuous block's derivatives, in the state vector's order."""
+        c, lines, parts = self.c, [], []
+        for b in c.state_slice:
+            blk = c.blocks[b]
+            if blk.n_states:
+                i = self.idx[b]
+                self.ns[f"der{i}"] = blk.derivatives
+                lines.append(f"d{i} = der{i}(t, {self.xs(b)}, {self.inputs_of(b)})")
+                parts.append((b, i))
+        if not parts:
+            lines.append("dx = EMPTY")
+        elif c.array_mode:
+            lines.append(f"dx = np.empty({c.n_states})")
+            for b, i in parts:
+                a, e = c.state_slice[b]
+                lines.append(f"dx[{a}:{e}] = d{i}")
+        elif len(parts) == 1:
+            lines.append(f"dx = d{parts[0][1]}")
+        else:
+            lines.append("dx = [" + ", ".join(f"*d{i}" for _, i in parts) + "]")
+        return lines
+
+    def advance(self):
+        """After a major pass: the discrete updates at their hits, then the co-simulation steps."""
+        lines = []
+        for b in self.c.sampled:
+            blk, i = self.c.blocks[b], self.idx[b]
+            if blk.n_dstates and not blk.cosim:
+                self.ns[f"upd{i}"] = blk.update
+                lines += [f"if {self.hit(b)}:", f"    XD[{i}] = upd{i}(t, XD[{i}], {self.inputs_of(b)})"]
+        if self.c.cosim_blocks:
+            lines.append("COSIM(t, k, x)")
+        return lines
+
+    # -- what a stage needs ----------------------------------------------------------------------
+    def upstream(self, targets):
+        """Non-sampled blocks whose outputs the targets' inputs need (evaluated in a stage)."""
+        c, needed = self.c, set()
+        todo = [c.connections[(b, p.name)][0] for b in targets for p in c.blocks[b].inputs]
+        while todo:
+            b = todo.pop()
+            if b in needed or c.blocks[b].sample_time is not None:
+                continue
+            needed.add(b)
+            todo.extend(c.connections[(b, p.name)][0] for p in c.blocks[b].inputs)
+        return needed
+
+    def held(self, needed, targets=()):
+        """The held outputs of the sampled blocks that the ``needed`` blocks or ``targets`` read."""
+        c, readers = self.c, list(needed) + list(targets)
+        return [f"{self.outs_of(b)}= H[{self.idx[b]}]" for b in c.sampled
+                if c.blocks[b].outputs and any(
+                    c.connections.get((n, p.name), ("",))[0] == b
+                    for n in readers for p in c.blocks[n].inputs)]
+
+    # -- the functions -------------------------------------------------------------------------
+    def input_function(self, fname, targets):
+        """``fname(t, x)``: the targets' input tuples, discrete outputs held (as in a stage)."""
+        need = self.upstream(targets)
+        ret = "(" + "".join(self.inputs_of(b) + ", " for b in targets) + ")"
+        return ([f"def {fname}(t, x):"] + _indent(self.held(need, targets) + self.body(True, need))
+                + [f"    return {ret}", ""])
+
+    def major(self, update):
+        allsig = "(" + "".join(f"s{i}, " for i in range(len(self.c.signals))) + ")"
+        lines = ["def major(t, k, x, advance):"] + _indent(self.body(False, None) + self.derivatives())
+        if update:
+            lines += (["    if advance:", "        try:"] + _indent(update, 3)
+                      + ["        except Exception as exc:  # the master keeps this row of signals",
+                         f"            exc.diagram_row = (t, {allsig})",
+                         "            raise"])
+        return lines + [f"    return {allsig}, dx"]
+
+    def stage_body(self):
+        """A stage: everything upstream of a continuous state's inputs, and those blocks."""
+        continuous = [b for b in self.c.blocks if self.c.blocks[b].n_states]
+        needed = self.upstream(continuous) | set(continuous)
+        return self.held(needed) + self.body(True, needed) + self.derivatives()
+
+    def rk4_step(self, stage_body):
+        """One classical RK4 step with the stages inlined and the state unrolled (list mode)."""
+        n = self.c.n_states
+        if not n:
+            return []
+        xi = [f"x{i}" for i in range(n)]
+
+        def point(h, kname):
+            return "x = [" + ", ".join(f"x{i} + {h} * {kname}[{i}]" for i in range(n)) + "]"
+
+        lines = ["def rk4_step(t0, dt, k, x, k1):",
+                 f"    {', '.join(xi)}, = x",
+                 "    hh = 0.5 * dt",
+                 "    t = t0 + k * dt + hh"]
+        for kname, h, prev in (("k2", "hh", "k1"), ("k3", "hh", "k2"), ("k4", "dt", "k3")):
+            if kname == "k4":
+                lines.append("    t = t0 + (k + 1) * dt")
+            lines.append("    " + point(h, prev))
+            lines += _indent(stage_body)
+            lines.append(f"    {kname} = dx")
+        lines.append("    h6 = dt / 6.0")
+        lines.append("    return [" + ", ".join(
+            f"x{i} + h6 * (k1[{i}] + 2.0 * (k2[{i}] + k3[{i}]) + k4[{i}])" for i in range(n)) + "]")
+        return lines
+
+
+def generate(c) -> tuple[str, dict]:
+    """The source of ``c``'s functions and the namespace they were executed in."""
+    e = _Emitter(c)
+    update = e.advance()
+    extra = []
+    for j, b in enumerate(c.cosim_blocks):
+        extra += e.input_function(f"cs_inputs{j}", [b])
+    if c.hybrid:
+        extra += e.input_function("probe", c.hybrid)
+    major = e.major(update)
+    stage_body = e.stage_body()
+    stage = ["def stage(t, x):"] + _indent(stage_body) + ["    return dx"]
+    step = [] if c.array_mode else e.rk4_step(stage_body)
+    e.ns.update(H=c.H, XD=c.XD, EMPTY=np.zeros(0) if c.array_mode else [])
+    source = "\n".join(major + [""] + stage + [""] + step + [""] + extra) + "\n"
+    exec(compile(source, "<diagram>", "exec"), e.ns)
+    return source, e.ns
