@@ -28,6 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import SimulationError
+from .run import RunSpec
 
 __all__ = ["fixed_step_hybrid", "scipy_hybrid", "has_events"]
 
@@ -160,18 +161,18 @@ def _take_inputs(c, hy, t, x, sig, k1):
     return sig, k1, x
 
 
-def fixed_step_hybrid(c, x, t0, dt, n, every, rk4, rows, times):
+def fixed_step_hybrid(run: RunSpec):
     """The fixed-step loop of the master, with events; returns None or ``(t, x)`` at a non-finite state."""
+    c, t0, dt, n, every, rk4 = run.compiled, run.t0, run.dt, run.n, run.every, run.rk4
     hy = _Hybrid(c)
     stage = c.stage
-    x = np.asarray(x, dtype=float)
+    x = np.asarray(run.x0, dtype=float)
     for k in range(n):
         t, t_next = t0 + k * dt, t0 + (k + 1) * dt
         sig, k1 = c.major(t, k, _as_state(c, x), True)
         sig, k1, x = _take_inputs(c, hy, t, x, sig, k1)
         if k % every == 0:
-            rows.append(sig)
-            times.append(t)
+            run.log(t, sig)
         ta, xa, k1 = t, x, np.asarray(k1, dtype=float)
         z_a = hy.indicators(ta, xa)
         while ta < t_next - _tol(t_next):
@@ -197,29 +198,26 @@ def fixed_step_hybrid(c, x, t0, dt, n, every, rk4, rows, times):
             if ta < t_next - _tol(t_next):
                 k1 = np.asarray(stage(ta, _as_state(c, xa)), dtype=float)
         x = xa
-    if n % every == 0:
-        t = t0 + n * dt
-        rows.append(c.major(t, n, _as_state(c, x), False)[0])
-        times.append(t)
+    run.log_end(x)
     return None
 
 
-def scipy_hybrid(c, x, t0, dt, n, every, method, rtol, atol, rows, times):
+def scipy_hybrid(run: RunSpec):
     """SciPy's adaptive solvers stepped one step at a time, with events, between sample hits."""
     from scipy import integrate
 
+    c, t0, dt, every, method = run.compiled, run.t0, run.dt, run.every, run.solver
     solver_class = getattr(integrate, method)
     hy = _Hybrid(c)
     fun = lambda t, y: np.asarray(c.stage(t, _as_state(c, y)), dtype=float)  # noqa: E731
-    hits = sorted({0, n} | {k for p, o in c.timing.values() for k in range(o, n, p)})
-    x = np.asarray(x, dtype=float)
+    hits = run.hit_steps()
+    x = np.asarray(run.x0, dtype=float)
     for ka, kb in zip(hits[:-1], hits[1:]):
         ta, tb = t0 + ka * dt, t0 + kb * dt
         sig, _ = c.major(ta, ka, _as_state(c, x), True)
         sig, _, x = _take_inputs(c, hy, ta, x, sig, None)
         if ka % every == 0:
-            rows.append(sig)
-            times.append(ta)
+            run.log(ta, sig)
         logs = [k for k in range(ka + 1, kb) if k % every == 0]
         z = hy.indicators(ta, x)
         t = ta
@@ -230,7 +228,7 @@ def scipy_hybrid(c, x, t0, dt, n, every, method, rtol, atol, rows, times):
                 t_new, x_new, dense = bound, x, (lambda tt, x=x: x)
                 solver = None
             else:
-                solver = solver_class(fun, t, x, bound, rtol=rtol, atol=atol)
+                solver = solver_class(fun, t, x, bound, rtol=run.rtol, atol=run.atol)
             while True:
                 if solver is not None:
                     msg = solver.step()
@@ -245,8 +243,7 @@ def scipy_hybrid(c, x, t0, dt, n, every, method, rtol, atol, rows, times):
                 due = [t0 + kk * dt for kk in logs if t < t0 + kk * dt <= t_new]
                 at_end = due[-1:] if due and due[-1] >= t_new - _tol(t_new) else []
                 for tk in due[:len(due) - len(at_end)]:  # before the step is completed
-                    rows.append(c.major(tk, -1, _as_state(c, dense(tk)), False)[0])
-                    times.append(tk)
+                    run.log(tk, c.major(tk, -1, _as_state(c, dense(tk)), False)[0])
                 # the FMU hears of the completed step last: no earlier time is set after it
                 which = hy.owners((z_new > 0) != (z > 0)) if crossed else hy.timed(t_new, _tol(t_new))
                 which |= hy.completed(t_new, x_new)
@@ -254,15 +251,11 @@ def scipy_hybrid(c, x, t0, dt, n, every, method, rtol, atol, rows, times):
                     x_new = hy.handle(t_new, x_new, which)
                     z_new = hy.indicators(t_new, x_new)
                 for tk in at_end:  # a log point on the step's end shows the values after its event (as RK4's)
-                    rows.append(c.major(tk, -1, _as_state(c, x_new), False)[0])
-                    times.append(tk)
+                    run.log(tk, c.major(tk, -1, _as_state(c, x_new), False)[0])
                 if not np.all(np.isfinite(x_new)):
                     return t_new, x_new
                 t, x, z = t_new, np.asarray(x_new, dtype=float), z_new
                 if which or solver is None or solver.status == "finished":
                     break
-    if n % every == 0:
-        t = t0 + n * dt
-        rows.append(c.major(t, n, _as_state(c, x), False)[0])
-        times.append(t)
+    run.log_end(x)
     return None

@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ..errors import AlgebraicLoopError
+
+if TYPE_CHECKING:
+    from .compile import Compiled
 
 __all__ = ["LoopSolver"]
 

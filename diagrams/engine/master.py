@@ -35,8 +35,9 @@ from blocks.core import TerminateSimulation
 from ..errors import DiagramError, SimulationError
 from ..graph import Diagram
 from ..results import Result
-from .compile import compile_diagram
+from .compile import Compiled, compile_diagram
 from .events import fixed_step_hybrid, has_events, scipy_hybrid
+from .run import RunSpec
 
 __all__ = ["simulate", "FIXED_STEP", "SCIPY_METHODS"]
 
@@ -60,8 +61,8 @@ def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver:
     """
     if solver not in FIXED_STEP + SCIPY_METHODS:
         raise DiagramError(f"unknown solver {solver!r}; choose one of {', '.join(FIXED_STEP + SCIPY_METHODS)}")
-    compiled = diagram if hasattr(diagram, "major") else compile_diagram(diagram, dt, coupling, extrapolation,
-                                                                          cosim_iterations, cosim_tolerance)
+    compiled = diagram if isinstance(diagram, Compiled) else compile_diagram(
+        diagram, dt, coupling, extrapolation, cosim_iterations, cosim_tolerance)
     dt = compiled.dt
     span = float(t_end) - float(t0)
     if not span > 0:
@@ -79,12 +80,10 @@ def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver:
         try:
             x = compiled.reset(float(t0))
             if compiled.hybrid and has_events(compiled):
-                run = fixed_step_hybrid if solver in FIXED_STEP else scipy_hybrid
+                loop = fixed_step_hybrid if solver in FIXED_STEP else scipy_hybrid
             else:
-                run = _fixed_step if solver in FIXED_STEP else _scipy
-            option = solver == "rk4" if solver in FIXED_STEP else solver
-            extra = () if solver in FIXED_STEP else (rtol, atol)
-            failure = run(compiled, x, float(t0), dt, n, every, option, *extra, rows, times)
+                loop = _fixed_step if solver in FIXED_STEP else _scipy
+            failure = loop(RunSpec(compiled, x, float(t0), dt, n, every, solver, rtol, atol, rows, times))
         except (SimulationError, DiagramError):
             raise
         except TerminateSimulation as stop:  # a block ended the run: a normal end, where it is
@@ -134,12 +133,13 @@ def _selection(compiled, signals):
     return [names[s] for s in signals]
 
 
-def _fixed_step(c, x, t0, dt, n, every, rk4, rows, times):
+def _fixed_step(run: RunSpec):
     """Fixed-step loop; returns None, or (t, x) at the first non-finite state."""
+    c, x, t0, dt, n, every, rk4 = run.compiled, run.x0, run.t0, run.dt, run.n, run.every, run.rk4
     major, stage, rk4_step = c.major, c.stage, c.rk4_step
     hh, h6 = 0.5 * dt, dt / 6.0
     arr = c.array_mode
-    has_states, log, stamp = bool(c.n_states), rows.append, times.append
+    has_states, log, stamp = bool(c.n_states), run.rows.append, run.times.append
     finite = (lambda v: bool(np.isfinite(v).all())) if arr else (lambda v: all(map(isfinite, v)))
     for k in range(n):
         t = t0 + k * dt
@@ -160,29 +160,26 @@ def _fixed_step(c, x, t0, dt, n, every, rk4, rows, times):
             x = rk4_step(t0, dt, k, x, k1)
         if not finite(x):
             return t0 + (k + 1) * dt, x
-    if n % every == 0:
-        t = t0 + n * dt
-        rows.append(major(t, n, x, False)[0])  # hits at t_end show, nothing advances
-        times.append(t)
+    run.log_end(x)
     return None
 
 
-def _scipy(c, x, t0, dt, n, every, method, rtol, atol, rows, times):
+def _scipy(run: RunSpec):
     """Adaptive SciPy integration between sample hits, read at the log points."""
     from scipy.integrate import solve_ivp
 
-    hits = sorted({0, n} | {k for p, o in c.timing.values() for k in range(o, n, p)})
-    x = np.asarray(x, dtype=float)
+    c, t0, dt, n, every, method = run.compiled, run.t0, run.dt, run.n, run.every, run.solver
+    x = np.asarray(run.x0, dtype=float)
+    hits = run.hit_steps()
     for ka, kb in zip(hits[:-1], hits[1:]):
         ta, tb = t0 + ka * dt, t0 + kb * dt
         sig, _ = c.major(ta, ka, x, True)
         if ka % every == 0:
-            rows.append(sig)
-            times.append(ta)
+            run.log(ta, sig)
         logs = [k for k in range(ka + 1, kb + 1) if k % every == 0]
         if c.n_states:
-            sol = solve_ivp(lambda t, y: c.stage(t, y), (ta, tb), x, method=method, rtol=rtol,
-                            atol=atol, dense_output=True)
+            sol = solve_ivp(lambda t, y: c.stage(t, y), (ta, tb), x, method=method, rtol=run.rtol,
+                            atol=run.atol, dense_output=True)
             if not sol.success:
                 raise SimulationError(f"solver {method} failed between t = {ta:g} and {tb:g} s: {sol.message}")
             xb = sol.y[:, -1]
@@ -193,8 +190,7 @@ def _scipy(c, x, t0, dt, n, every, method, rtol, atol, rows, times):
                 continue  # logged by the next segment's major pass
             tk = t0 + k * dt
             xk = sol.sol(tk) if sol is not None else x
-            rows.append(c.major(tk, k if k == n else -1, xk if c.array_mode else list(xk), False)[0])
-            times.append(tk)
+            run.log(tk, c.major(tk, k if k == n else -1, xk if c.array_mode else list(xk), False)[0])
         if not np.all(np.isfinite(xb)):
             return tb, xb
         x = xb
