@@ -8,7 +8,20 @@ A block declares, before any simulation:
 * its parameters, validated when set (:class:`Parameter`);
 * its kind of time: continuous states (``n_states`` > 0, :meth:`Block.derivatives`),
   discrete states with a sample time (``sample_time``, :meth:`Block.update`), or a
-  co-simulation step (``sample_time`` and :meth:`Block.do_step`).
+  co-simulation step (``sample_time`` and :meth:`Block.do_step`);
+* as a co-simulation block (``cosim``), what the coupling may ask of it
+  (diagrams.engine.cosim), each declared as a class attribute (or a property) that
+  the master reads as is, never guessed from the methods:
+
+  - ``accepts_input_slopes``: :meth:`Block.do_step` takes ``slopes``, the inputs'
+    first derivatives over the step (FMI ``SetRealInputDerivatives``); the
+    coupling gives them with ``extrapolation="linear"``, and only to such a block;
+  - ``can_roll_back``: :meth:`Block.get_state`, :meth:`Block.set_state` and
+    :meth:`Block.free_state` save and restore its state (FMI
+    ``canGetAndSetFMUstate``), which ``cosim_iterations`` > 1 needs;
+  - ``output_derivative_order``: up to which order :meth:`Block.output_derivatives`
+    gives its outputs' time derivatives (FMI ``maxOutputDerivativeOrder``); from
+    1 on, the linear extrapolation of its outputs uses the first.
 
 Calling convention (what the master relies on; keep it for speed):
 
@@ -154,12 +167,18 @@ class Block:
         ``n_events`` event indicators (:meth:`event_indicators`), may announce a
         time event (:meth:`next_event_time`), may ask for an event after a
         completed step (``needs_completed_step``, :meth:`completed_step`), and
-        :meth:`handle_event` returns its states after an event (diagrams.events).
+        :meth:`handle_event` returns its states after an event (diagrams.engine.events).
     splits_outputs : bool
         True when ``compute_outputs(t, x, None)`` gives correct values for the
         outputs that depend on no input: the master then evaluates those ahead of
         the block's inputs, so a loop closed through them only is no algebraic loop
         (FMI's per-output dependencies).
+    accepts_input_slopes : bool
+        Co-simulation: True when :meth:`do_step` takes ``slopes`` (input derivatives).
+    can_roll_back : bool
+        Co-simulation: True when :meth:`get_state`/:meth:`set_state`/:meth:`free_state` work.
+    output_derivative_order : int
+        Co-simulation: the highest order :meth:`output_derivatives` gives (0 for none).
     """
 
     inputs: tuple[Port, ...] = ()
@@ -175,6 +194,9 @@ class Block:
     discrete_inputs: bool = False
     n_events: int = 0
     needs_completed_step: bool = False
+    accepts_input_slopes: bool = False
+    can_roll_back: bool = False
+    output_derivative_order: int = 0
     name: str | None = None
 
     def __init_subclass__(cls, **kw):
@@ -254,12 +276,35 @@ class Block:
         """Discrete state after the sample hit at ``t``."""
         raise NotImplementedError(f"{type(self).__name__} has no discrete states")
 
-    def do_step(self, t: float, h: float, u: tuple) -> None:
-        """Advance a co-simulation block from ``t`` to ``t + h`` with inputs ``u`` held."""
+    def do_step(self, t: float, h: float, u: tuple, slopes=None) -> None:
+        """Advance a co-simulation block from ``t`` to ``t + h`` with inputs ``u`` held.
+
+        Only a block that declares ``accepts_input_slopes`` is called with ``slopes``: one
+        sequence per input port, the inputs' first time derivatives over the step (the
+        inputs are then ``u + slopes (t' - t)``); a block without it is called with ``u`` only.
+        """
         raise NotImplementedError(f"{type(self).__name__} is not a co-simulation block")
 
     def stop(self) -> None:
         """Called once after a run, also when it fails (free resources here)."""
+
+    # -- co-simulation protocol (what the coupling calls, as declared) ------------------
+    def get_state(self):
+        """With ``can_roll_back``: a snapshot of the block's whole state (and time), for :meth:`set_state`."""
+        raise NotImplementedError(f"{type(self).__name__} cannot save its state (can_roll_back is False)")
+
+    def set_state(self, snapshot) -> None:
+        """With ``can_roll_back``: roll the block back to a snapshot of :meth:`get_state`."""
+        raise NotImplementedError(f"{type(self).__name__} cannot restore its state (can_roll_back is False)")
+
+    def free_state(self, snapshot) -> None:
+        """With ``can_roll_back``: release a snapshot of :meth:`get_state` (once it is no longer needed)."""
+
+    def output_derivatives(self, port: str) -> Sequence[float]:
+        """With ``output_derivative_order`` >= 1: the first time derivatives of output ``port`` now,
+        one per element (after :meth:`do_step`, at the step's end)."""
+        raise NotImplementedError(f"{type(self).__name__} gives no output derivatives "
+                                  "(output_derivative_order is 0)")
 
     # -- events (hybrid blocks) ----------------------------------------------
     @property

@@ -164,6 +164,7 @@ class FmuBlock(Block):
     """
 
     splits_outputs = True  # outputs that depend on no input are evaluated ahead (diagrams.compile)
+    accepts_input_slopes = True  # do_step takes slopes (blocks.core's co-simulation protocol)
 
     def __init__(self, path, interface: str = "auto", parameters: dict | None = None,
                  start: dict | None = None, step_size: float | None = None, tolerance: float | None = None,

@@ -119,7 +119,7 @@ class Compiled:
         self.pre = {}
         for b, blk in self.blocks.items():
             free = [o.name for o in blk.outputs if not blk.output_dependencies(o.name)]
-            if getattr(blk, "splits_outputs", False) and free and len(free) < len(blk.outputs):
+            if blk.splits_outputs and free and len(free) < len(blk.outputs):
                 self.pre[b] = free
         nodes = [n for b in names for n in ((PRE, b), b)[(b not in self.pre):]]
         edges = {n: [] for n in nodes}

@@ -13,15 +13,18 @@ between them. ``coupling="jacobi"``: every block steps with the inputs of
 step, from its value at ``t`` to an estimate at ``t + h`` computed through the
 diagram from the other co-simulation blocks' outputs at ``t + h``: those
 reached already (Gauss-Seidel: interpolation), else extrapolated, from the
-FMU's output derivatives where it gives them (``maxOutputDerivativeOrder`` >= 1),
-else from its last two outputs; the diagram's own sources are read at ``t + h``
-(continuous-state blocks with their states of ``t``). A block takes the slope as an input derivative
-if it can interpolate its inputs, else holds the mid-step value (the
-trapezoidal mean); either way the coupling error falls from first to second
-order in the step.
+block's output derivatives where it gives them (``output_derivative_order`` >= 1,
+an FMU's ``maxOutputDerivativeOrder``), else from its last two outputs; the
+diagram's own sources are read at ``t + h`` (continuous-state blocks with their
+states of ``t``). A block that declares
+``accepts_input_slopes`` (blocks.core's co-simulation protocol) is given the slopes
+in :meth:`do_step`: an FMU takes them as input derivatives if it can interpolate its
+inputs, else holds the mid-step value (the trapezoidal mean); either way the
+coupling error falls from first to second order in the step. A block that does not
+declare it steps with its inputs of ``t`` held.
 
-``cosim_iterations`` = N > 1 (with ``"linear"``, for blocks that can save and
-restore their state, as FMUs with ``canGetAndSetFMUstate`` do) repeats each
+``cosim_iterations`` = N > 1 (with ``"linear"``, for blocks that declare
+``can_roll_back``, as FMUs with ``canGetAndSetFMUstate`` do) repeats each
 communication step up to N times: every block is rolled back to ``t`` and steps
 again with the inputs' end values taken from the outputs the last pass reached
 at ``t + h``, until those change by at most ``cosim_tolerance``: a fixed-point
@@ -29,8 +32,6 @@ at ``t + h``, until those change by at most ``cosim_tolerance``: a fixed-point
 """
 
 from __future__ import annotations
-
-import inspect
 
 from ..errors import DiagramError
 from ..graph import sccs
@@ -41,13 +42,6 @@ COUPLINGS = ("gauss-seidel", "jacobi")
 EXTRAPOLATIONS = ("hold", "linear")
 
 
-def _takes_slopes(blk) -> bool:
-    try:
-        return "slopes" in inspect.signature(blk.do_step).parameters
-    except (TypeError, ValueError):
-        return False
-
-
 class Coupling:
     """Called by the compiled diagram as ``coupling(t, k, x)`` after the outputs at ``t_k``."""
 
@@ -56,7 +50,7 @@ class Coupling:
         self.extrapolation = compiled.extrapolation
         self.iterations, self.tolerance = compiled.cosim_iterations, compiled.cosim_tolerance
         if self.iterations > 1:
-            cannot = [b for b in compiled.cosim_blocks if not getattr(compiled.blocks[b], "can_roll_back", False)]
+            cannot = [b for b in compiled.cosim_blocks if not compiled.blocks[b].can_roll_back]
             if cannot:
                 raise DiagramError(f"cosim_iterations = {self.iterations} repeats each step from the blocks' "
                                    f"saved states, which co-simulation block(s) {cannot} cannot save")
@@ -71,7 +65,7 @@ class Coupling:
         self.plan = []
         for b in order:
             blk = compiled.blocks[b]
-            self.plan.append((b, blk, slot[b], compiled.timing[b], funcs[b], _takes_slopes(blk)))
+            self.plan.append((b, blk, slot[b], compiled.timing[b], funcs[b], blk.accepts_input_slopes))
         self.previous: dict[str, tuple] = {}
 
     @staticmethod
@@ -152,7 +146,7 @@ class Coupling:
         derivatives where it gives them, else from the last two values (held at the first step)."""
         h = blk.sample_time
         prev, self.previous[b] = self.previous.get(b), (t, y)
-        if getattr(blk, "output_derivative_order", 0) >= 1:
+        if blk.output_derivative_order >= 1:
             return tuple([a + h * d for a, d in zip(yp, blk.output_derivatives(p.name))]
                          for yp, p in zip(y, blk.outputs))
         if prev is None or not t > prev[0]:
