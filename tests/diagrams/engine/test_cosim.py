@@ -1,0 +1,117 @@
+"""The co-simulation protocol declared on the block contract (blocks.core) is what the coupling uses."""
+
+import pytest
+
+from blocks import Block, Clock, Port
+from diagrams import Diagram, DiagramError, simulate
+
+H = 0.1
+
+
+class Stepper(Block):
+    """A co-simulation integrator of its input that records what the coupling gives it."""
+
+    inputs = (Port("u"),)
+    outputs = (Port("y", depends_on=()),)
+    cosim, sample_time = True, H
+
+    def start(self, t0):
+        self.y, self.calls, self.snapshots = 0.0, [], []
+
+    def compute_outputs(self, t, x, u):
+        return ([self.y],)
+
+    def do_step(self, t, h, u, slopes=None):
+        self.calls.append((round(t, 12), slopes))
+        self.y += h * u[0][0] + (0.0 if slopes is None else 0.5 * h * h * slopes[0][0])
+
+
+class SlopeStepper(Stepper):
+    accepts_input_slopes = True
+
+
+class RollingStepper(SlopeStepper):
+    can_roll_back = True
+
+    def get_state(self):
+        self.snapshots.append("get")
+        return self.y
+
+    def set_state(self, snapshot):
+        self.snapshots.append("set")
+        self.y = snapshot
+
+    def free_state(self, snapshot):
+        self.snapshots.append("free")
+
+
+class Derivative(Stepper):
+    """Declares output derivatives: its output's slope is its input (y' = u)."""
+
+    output_derivative_order = 1
+
+    def start(self, t0):
+        super().start(t0)
+        self.asked, self.u = [], 0.0
+
+    def do_step(self, t, h, u, slopes=None):
+        self.u = u[0][0]
+        super().do_step(t, h, u, slopes)
+
+    def output_derivatives(self, port):
+        self.asked.append(port)
+        return [self.u]
+
+
+def _run(blk, **kw):
+    d = Diagram()
+    d.add("c", Clock())
+    d.add("b", blk)
+    d.connect("c.y", "b.u")
+    return simulate(d, 0.5, H, **kw)
+
+
+def test_the_protocol_defaults_to_nothing_and_an_fmu_block_declares_input_slopes():
+    assert (Block.accepts_input_slopes, Block.can_roll_back, Block.output_derivative_order) == (False, False, 0)
+    fmus = pytest.importorskip("fmus")
+    assert fmus.FmuBlock.accepts_input_slopes is True
+
+
+def test_a_block_declaring_input_slopes_gets_them_with_linear_extrapolation():
+    blk = SlopeStepper()
+    res = _run(blk, extrapolation="linear")
+    assert [t for t, _ in blk.calls] == [0.0, 0.1, 0.2, 0.3, 0.4]
+    assert all(s is not None and s[0][0] == pytest.approx(1.0, abs=1e-12) for _, s in blk.calls)  # d(clock)/dt
+    assert res["b.y"][-1, 0] == pytest.approx(0.5 ** 2 / 2, abs=1e-12)  # the linear input integrated exactly
+    blk = SlopeStepper()
+    _run(blk, extrapolation="hold")
+    assert all(s is None for _, s in blk.calls)  # held inputs: no slopes
+
+
+def test_a_block_not_declaring_input_slopes_gets_none_even_if_its_do_step_takes_them():
+    blk = Stepper()  # do_step(t, h, u, slopes=None), but accepts_input_slopes is not declared
+    _run(blk, extrapolation="linear")
+    assert len(blk.calls) == 5 and all(s is None for _, s in blk.calls)
+
+
+def test_a_block_that_cannot_roll_back_is_refused_with_cosim_iterations():
+    with pytest.raises(DiagramError, match=r"cosim_iterations = 3 repeats each step from the blocks' saved "
+                                           r"states, which co-simulation block\(s\) \['b'\] cannot save"):
+        _run(SlopeStepper(), extrapolation="linear", cosim_iterations=3)
+
+
+def test_a_block_declaring_roll_back_is_saved_restored_and_freed_at_each_iterated_step():
+    blk = RollingStepper()
+    res = _run(blk, extrapolation="linear", cosim_iterations=2)
+    assert blk.snapshots == ["get", "set", "free"] * 5  # two passes per step: one roll back
+    assert len(blk.calls) == 10
+    assert res["b.y"][-1, 0] == pytest.approx(0.5 ** 2 / 2, abs=1e-12)
+
+
+def test_output_derivatives_are_asked_of_a_block_declaring_them_only():
+    blk = Derivative()
+    _run(blk, extrapolation="linear")
+    assert blk.asked == ["y"] * 5
+    plain = SlopeStepper()
+    plain.output_derivatives = lambda port: pytest.fail("asked a block of order 0 for output derivatives")
+    _run(plain, extrapolation="linear")
