@@ -7,7 +7,7 @@ Per communication point ``t_k = t0 + k dt`` (never accumulated, so no drift):
    block's outputs are evaluated in feedthrough order; signals are logged;
 2. discrete states are updated and co-simulation blocks step from ``t_k`` by
    their own period, Gauss-Seidel or Jacobi, inputs held or extrapolated
-   (:mod:`diagrams.cosim`);
+   (:mod:`diagrams.engine.cosim`);
 3. the continuous states of all blocks are integrated together, as one ODE,
    over ``[t_k, t_k + dt]``: fixed-step ``"rk4"`` (the default; every stage
    re-evaluates the feedthrough graph, so fourth order holds across blocks) or
@@ -17,7 +17,7 @@ Per communication point ``t_k = t0 + k dt`` (never accumulated, so no drift):
 
 Hybrid blocks (model-exchange FMUs, or native blocks with events) have their
 time, state and step events located and handled inside the steps, the
-communication grid kept (:mod:`diagrams.events`).
+communication grid kept (:mod:`diagrams.engine.events`).
 
 A non-finite state stops the run: :class:`SimulationError` names the block, the
 port and the time, and carries the result up to the last finite point.
@@ -32,22 +32,17 @@ import numpy as np
 
 from blocks.core import TerminateSimulation
 
-from .compile import compile_diagram
-from .graph import Diagram, DiagramError
-from .results import Result
+from ..errors import DiagramError, SimulationError
+from ..graph import Diagram
+from ..results import Result
+from .compile import Compiled, compile_diagram
+from .events import fixed_step_hybrid, has_events, scipy_hybrid
+from .run import RunSpec
 
-__all__ = ["simulate", "SimulationError", "FIXED_STEP"]
+__all__ = ["simulate", "FIXED_STEP", "SCIPY_METHODS"]
 
 FIXED_STEP = ("rk4", "euler")
 SCIPY_METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
-
-
-class SimulationError(RuntimeError):
-    """A run stopped; ``result`` holds what was computed up to the failure."""
-
-    def __init__(self, message: str, result: Result | None = None, time: float | None = None):
-        super().__init__(message)
-        self.result, self.time = result, time
 
 
 def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver: str = "rk4",
@@ -61,13 +56,13 @@ def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver:
     ``rtol``/``atol`` apply to the SciPy solvers only. ``coupling``
     (``"gauss-seidel"`` or ``"jacobi"``) and ``extrapolation`` (``"hold"`` or
     ``"linear"``) say how co-simulation blocks step, and ``cosim_iterations`` how often each
-    communication step is redone from the blocks' saved states (:mod:`diagrams.cosim`).
-    Hybrid blocks (model-exchange FMUs) have their events handled (:mod:`diagrams.events`).
+    communication step is redone from the blocks' saved states (:mod:`diagrams.engine.cosim`).
+    Hybrid blocks (model-exchange FMUs) have their events handled (:mod:`diagrams.engine.events`).
     """
     if solver not in FIXED_STEP + SCIPY_METHODS:
         raise DiagramError(f"unknown solver {solver!r}; choose one of {', '.join(FIXED_STEP + SCIPY_METHODS)}")
-    compiled = diagram if hasattr(diagram, "major") else compile_diagram(diagram, dt, coupling, extrapolation,
-                                                                          cosim_iterations, cosim_tolerance)
+    compiled = diagram if isinstance(diagram, Compiled) else compile_diagram(
+        diagram, dt, coupling, extrapolation, cosim_iterations, cosim_tolerance)
     dt = compiled.dt
     span = float(t_end) - float(t0)
     if not span > 0:
@@ -84,15 +79,11 @@ def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver:
     try:
         try:
             x = compiled.reset(float(t0))
-            from .events import fixed_step_hybrid, has_events, scipy_hybrid
-
             if compiled.hybrid and has_events(compiled):
-                run = fixed_step_hybrid if solver in FIXED_STEP else scipy_hybrid
+                loop = fixed_step_hybrid if solver in FIXED_STEP else scipy_hybrid
             else:
-                run = _fixed_step if solver in FIXED_STEP else _scipy
-            option = solver == "rk4" if solver in FIXED_STEP else solver
-            extra = () if solver in FIXED_STEP else (rtol, atol)
-            failure = run(compiled, x, float(t0), dt, n, every, option, *extra, rows, times)
+                loop = _fixed_step if solver in FIXED_STEP else _scipy
+            failure = loop(RunSpec(compiled, x, float(t0), dt, n, every, solver, rtol, atol, rows, times))
         except (SimulationError, DiagramError):
             raise
         except TerminateSimulation as stop:  # a block ended the run: a normal end, where it is
@@ -125,7 +116,7 @@ def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver:
 
 
 def _keep_row(exc, rows, times):
-    """The signals of the point a block raised while advancing from (see compile.py)."""
+    """The signals of the point a block raised while advancing from (see diagrams.engine.compile)."""
     row = getattr(exc, "diagram_row", None)
     if row is not None and (not times or row[0] > times[-1]):
         times.append(row[0])
@@ -142,12 +133,13 @@ def _selection(compiled, signals):
     return [names[s] for s in signals]
 
 
-def _fixed_step(c, x, t0, dt, n, every, rk4, rows, times):
+def _fixed_step(run: RunSpec):
     """Fixed-step loop; returns None, or (t, x) at the first non-finite state."""
+    c, x, t0, dt, n, every, rk4 = run.compiled, run.x0, run.t0, run.dt, run.n, run.every, run.rk4
     major, stage, rk4_step = c.major, c.stage, c.rk4_step
     hh, h6 = 0.5 * dt, dt / 6.0
     arr = c.array_mode
-    has_states, log, stamp = bool(c.n_states), rows.append, times.append
+    has_states, log, stamp = bool(c.n_states), run.rows.append, run.times.append
     finite = (lambda v: bool(np.isfinite(v).all())) if arr else (lambda v: all(map(isfinite, v)))
     for k in range(n):
         t = t0 + k * dt
@@ -168,29 +160,26 @@ def _fixed_step(c, x, t0, dt, n, every, rk4, rows, times):
             x = rk4_step(t0, dt, k, x, k1)
         if not finite(x):
             return t0 + (k + 1) * dt, x
-    if n % every == 0:
-        t = t0 + n * dt
-        rows.append(major(t, n, x, False)[0])  # hits at t_end show, nothing advances
-        times.append(t)
+    run.log_end(x)
     return None
 
 
-def _scipy(c, x, t0, dt, n, every, method, rtol, atol, rows, times):
+def _scipy(run: RunSpec):
     """Adaptive SciPy integration between sample hits, read at the log points."""
     from scipy.integrate import solve_ivp
 
-    hits = sorted({0, n} | {k for p, o in c.timing.values() for k in range(o, n, p)})
-    x = np.asarray(x, dtype=float)
+    c, t0, dt, n, every, method = run.compiled, run.t0, run.dt, run.n, run.every, run.solver
+    x = np.asarray(run.x0, dtype=float)
+    hits = run.hit_steps()
     for ka, kb in zip(hits[:-1], hits[1:]):
         ta, tb = t0 + ka * dt, t0 + kb * dt
         sig, _ = c.major(ta, ka, x, True)
         if ka % every == 0:
-            rows.append(sig)
-            times.append(ta)
+            run.log(ta, sig)
         logs = [k for k in range(ka + 1, kb + 1) if k % every == 0]
         if c.n_states:
-            sol = solve_ivp(lambda t, y: c.stage(t, y), (ta, tb), x, method=method, rtol=rtol,
-                            atol=atol, dense_output=True)
+            sol = solve_ivp(lambda t, y: c.stage(t, y), (ta, tb), x, method=method, rtol=run.rtol,
+                            atol=run.atol, dense_output=True)
             if not sol.success:
                 raise SimulationError(f"solver {method} failed between t = {ta:g} and {tb:g} s: {sol.message}")
             xb = sol.y[:, -1]
@@ -201,8 +190,7 @@ def _scipy(c, x, t0, dt, n, every, method, rtol, atol, rows, times):
                 continue  # logged by the next segment's major pass
             tk = t0 + k * dt
             xk = sol.sol(tk) if sol is not None else x
-            rows.append(c.major(tk, k if k == n else -1, xk if c.array_mode else list(xk), False)[0])
-            times.append(tk)
+            run.log(tk, c.major(tk, k if k == n else -1, xk if c.array_mode else list(xk), False)[0])
         if not np.all(np.isfinite(xb)):
             return tb, xb
         x = xb

@@ -1,0 +1,197 @@
+"""Compile a diagram once: flat index arrays and call order, for the generated code and the master.
+
+The diagram is flattened, validated, laid out (every signal and continuous state
+given its index; every sampled block its period and offset in master steps) and
+sorted by direct feedthrough into components (Tarjan's strongly connected
+components; a component of more than one block, or a block feeding itself, is an
+algebraic loop, :mod:`diagrams.engine.loops`). A block that ``splits_outputs``
+has its input-free outputs evaluated in a node of their own ahead of its inputs
+(FMI's per-output dependencies). Then :mod:`diagrams.engine.codegen` writes the
+step functions (``major``, ``stage``, ``rk4_step``, ``cs_inputs<j>``, ``probe``);
+``compiled.source`` holds their text, for reading and debugging.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from blocks.core import Block
+
+from ..errors import AlgebraicLoopError, DiagramError
+from ..graph import Diagram, flatten, sccs
+from .codegen import generate
+from .cosim import COUPLINGS, EXTRAPOLATIONS, Coupling
+
+__all__ = ["Compiled", "compile_diagram", "ARRAY_MODE_STATES"]
+
+#: Tag of the node that evaluates a block's input-free outputs ahead of the rest: ``(PRE, name)``.
+PRE = "pre"
+
+#: Above this many continuous states the state is a numpy array; below, a list of floats.
+ARRAY_MODE_STATES = 24
+
+
+@dataclass
+class Signal:
+    block: str
+    port: str
+    size: int
+    unit: str | None
+
+    @property
+    def name(self) -> str:
+        return f"{self.block}.{self.port}"
+
+
+def _steps(value: float, dt: float, what: str) -> int:
+    n = round(value / dt)
+    if abs(n * dt - value) > 1e-9 * max(abs(value), dt):
+        raise DiagramError(f"{what} = {value:g} s is not a multiple of the master step dt = {dt:g} s")
+    return n
+
+
+class Compiled:
+    """A diagram flattened, ordered and turned into its step functions."""
+
+    def __init__(self, diagram: Diagram, dt: float, coupling: str = "gauss-seidel", extrapolation: str = "hold",
+                 cosim_iterations: int = 1, cosim_tolerance: float = 1e-10):
+        if not isinstance(diagram, Diagram):
+            raise DiagramError(f"simulate needs a Diagram, got {type(diagram).__name__}")
+        flat = flatten(diagram)
+        if not flat.blocks:
+            raise DiagramError("the diagram has no blocks")
+        self.blocks: dict[str, Block] = flat.blocks
+        self.connections = flat.connections
+        self.dt = dt
+        self.coupling, self.extrapolation = coupling, extrapolation
+        self.cosim_iterations, self.cosim_tolerance = cosim_iterations, cosim_tolerance
+        self._validate()
+        self._layout()
+        self._order()
+        self._generate()
+
+    # -- checks and layout ---------------------------------------------------------
+    def _validate(self):
+        missing = [f"{b}.{p.name}" for b, blk in self.blocks.items() for p in blk.inputs
+                   if (b, p.name) not in self.connections]
+        if missing:
+            raise DiagramError(f"input{'s' if len(missing) > 1 else ''} not connected: {', '.join(missing)}")
+        for b, blk in self.blocks.items():
+            if blk.n_states and blk.sample_time is not None:
+                raise DiagramError(f"{blk.describe()}: a block has either continuous states or a sample time")
+
+    def _layout(self):
+        self.signals: list[Signal] = []
+        self.sig_index: dict[tuple[str, str], int] = {}
+        for b, blk in self.blocks.items():
+            for p in blk.outputs:
+                self.sig_index[(b, p.name)] = len(self.signals)
+                self.signals.append(Signal(b, p.name, p.size, p.unit))
+        self.state_slice: dict[str, tuple[int, int]] = {}
+        n = 0
+        for b, blk in self.blocks.items():
+            if blk.n_states:
+                self.state_slice[b] = (n, n + blk.n_states)
+                n += blk.n_states
+        self.n_states = n
+        self.array_mode = n > ARRAY_MODE_STATES
+        self.sampled = [b for b, blk in self.blocks.items() if blk.sample_time is not None]
+        self.timing = {}
+        for b in self.sampled:
+            blk = self.blocks[b]
+            if not blk.sample_time > 0:
+                raise DiagramError(f"{blk.describe()}: sample time {blk.sample_time!r} must be > 0")
+            self.timing[b] = (_steps(blk.sample_time, self.dt, f"sample time of block {b!r}"),
+                              _steps(blk.offset, self.dt, f"offset of block {b!r}"))
+        self.cosim_blocks = [b for b in self.sampled if self.blocks[b].cosim]
+        self.hybrid = [b for b, blk in self.blocks.items() if blk.hybrid]
+        self.H = [None] * len(self.blocks)  # held outputs of the sampled blocks, by block index
+        self.XD = [None] * len(self.blocks)  # discrete states, by block index
+
+    def _order(self):
+        """Components in feedthrough order. A block that ``splits_outputs`` (an FMU) and has outputs
+        depending on no input gets a second node for those outputs (``pre``), evaluated without
+        its inputs, so a loop closed through them only is no algebraic loop."""
+        names = list(self.blocks)
+        self.pre = {}
+        for b, blk in self.blocks.items():
+            free = [o.name for o in blk.outputs if not blk.output_dependencies(o.name)]
+            if blk.splits_outputs and free and len(free) < len(blk.outputs):
+                self.pre[b] = free
+        nodes = [n for b in names for n in ((PRE, b), b)[(b not in self.pre):]]
+        edges = {n: [] for n in nodes}
+        for (db, dp), (sb, sp) in self.connections.items():
+            blk = self.blocks[db]
+            if any(dp in blk.output_dependencies(o.name) for o in blk.outputs):
+                edges[(PRE, sb) if sp in self.pre.get(sb, ()) else sb].append(db)
+        comps = sccs(nodes, edges)[::-1]
+        self.components = []
+        for comp in comps:
+            comp = sorted(comp, key=nodes.index)
+            loop = len(comp) > 1 or comp[0] in edges[comp[0]]
+            if loop:
+                bad = [b for b in comp if self.blocks[b].sample_time is not None]
+                if bad:
+                    raise AlgebraicLoopError(
+                        f"algebraic loop through blocks {comp} includes the sampled block(s) {bad}: "
+                        "break the loop with a Delay or a block without direct feedthrough", comp)
+            self.components.append((comp, loop))
+        self.order = [b for comp, _ in self.components for b in comp if b in self.blocks]
+
+    # -- code generation -------------------------------------------------------------
+    def _generate(self):
+        """The step functions (:mod:`diagrams.engine.codegen`), and the coupling they call."""
+        self.source, ns = generate(self)
+        self.major, self.stage = ns["major"], ns["stage"]
+        self.rk4_step = ns.get("rk4_step")
+        self.probe = ns.get("probe")
+        if self.cosim_blocks:
+            ns["COSIM"] = self.cosim = Coupling(self, [ns[f"cs_inputs{j}"] for j in range(len(self.cosim_blocks))])
+
+    # -- run-time helpers --------------------------------------------------------------
+    def reset(self, t0: float):
+        """Initial state vector; discrete states and held outputs reset; blocks started."""
+        for b, blk in self.blocks.items():
+            blk.start(t0)
+        if self.cosim_blocks:
+            self.cosim.reset()
+        idx = {b: i for i, b in enumerate(self.blocks)}
+        for b in self.sampled:
+            blk = self.blocks[b]
+            self.XD[idx[b]] = list(map(float, blk.initial_state())) if blk.n_dstates else None
+            self.H[idx[b]] = tuple([0.0] * p.size for p in blk.outputs)  # held until the first hit
+        x = []
+        for b, (a, c) in self.state_slice.items():
+            x0 = np.asarray(self.blocks[b].initial_state(), dtype=float).ravel()
+            if x0.size != c - a:
+                raise DiagramError(f"{self.blocks[b].describe()}: initial_state() has {x0.size} values "
+                                   f"for {c - a} states")
+            x.extend(x0.tolist())
+        return np.array(x) if self.array_mode else x
+
+    def state_owner(self, i: int) -> str:
+        for b, (a, c) in self.state_slice.items():
+            if a <= i < c:
+                return f"{b} (state {i - a})"
+        return "?"
+
+
+def compile_diagram(diagram: Diagram, dt: float, coupling: str = "gauss-seidel", extrapolation: str = "hold",
+                    cosim_iterations: int = 1, cosim_tolerance: float = 1e-10) -> Compiled:
+    """Flatten, validate, order and generate code for ``diagram`` at master step ``dt``.
+
+    ``coupling``, ``extrapolation`` and ``cosim_iterations`` (tolerance ``cosim_tolerance``) say
+    how co-simulation blocks step (:mod:`diagrams.engine.cosim`).
+    """
+    if not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0):
+        raise DiagramError(f"master step dt = {dt!r} must be a positive number of seconds")
+    if coupling not in COUPLINGS:
+        raise DiagramError(f"unknown coupling {coupling!r}; choose one of {', '.join(COUPLINGS)}")
+    if extrapolation not in EXTRAPOLATIONS:
+        raise DiagramError(f"unknown extrapolation {extrapolation!r}; choose one of {', '.join(EXTRAPOLATIONS)}")
+    if not (isinstance(cosim_iterations, int) and cosim_iterations >= 1):
+        raise DiagramError(f"cosim_iterations = {cosim_iterations!r} must be an integer >= 1")
+    return Compiled(diagram, float(dt), coupling, extrapolation, cosim_iterations, float(cosim_tolerance))
