@@ -51,7 +51,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         run()
         return 0
 
-    from fmus.exporter import FMUBuildError, export_fmu
+    from fmus.export import FMUBuildError, export_fmu
 
     out = args.out or f"{args.name}.fmu"
     try:

@@ -45,7 +45,7 @@ def run(t_end: float = T) -> list[tuple]:
     from blocks.robots.models import unicycle
     from diagrams import simulate
 
-    from .exporter import export_fmu
+    from .export import export_fmu
     from .importer import FmuBlock
 
     q0 = {"x": 0.5, "y": -0.5, "theta": 0.0}

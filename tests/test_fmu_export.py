@@ -28,8 +28,7 @@ from scipy.integrate import solve_ivp
 
 from blocks.robots.models import differential_drive, dynamic_robot, unicycle
 from blocks.symbolic import Input, Output, SymbolicParameter, State, SymbolicPlant
-from fmus import exporter
-from fmus.exporter import FMUBuildError, export_fmu, fmu_files
+from fmus.export import FMUBuildError, build, export_fmu, fmu_files, identity
 
 REPO = Path(__file__).resolve().parents[1]
 VERSIONS = ("2.0", "3.0")
@@ -574,7 +573,7 @@ def test_export_is_deterministic_except_the_time_stamp(fmus, tmp_path):
 
 
 def test_token_is_a_content_hash_independent_of_hash_seed():
-    script = ("import hashlib, datetime as dt; from fmus.exporter import fmu_files; "
+    script = ("import hashlib, datetime as dt; from fmus.export import fmu_files; "
               "f = fmu_files('differential_drive', '2.0', timestamp=dt.datetime(2020, 1, 1)); "
               "print(hashlib.sha256(b''.join(k.encode() + f[k] for k in sorted(f))).hexdigest())")
     digests = set()
@@ -589,10 +588,10 @@ def test_token_is_a_content_hash_independent_of_hash_seed():
     assert guid != read_model_description(_zip_bytes(other)).guid  # another default value, another token
     # the token is the hash of the files with the token (and the time stamp) taken out
     stamp = b'generationDateAndTime="2020-01-01T00:00:00Z"'
-    hollow = {k: v.replace(guid.encode(), exporter._TOKEN_PLACEHOLDER.encode()) for k, v in files.items()}
+    hollow = {k: v.replace(guid.encode(), identity.TOKEN_PLACEHOLDER.encode()) for k, v in files.items()}
     hollow["modelDescription.xml"] = hollow["modelDescription.xml"].replace(
         stamp, b'generationDateAndTime="1970-01-01T00:00:00Z"')
-    assert exporter._token(hollow) == guid
+    assert identity.content_token(hollow) == guid
     assert guid.encode() in files["sources/model.h"]  # the binary checks the GUID it was built with
 
 
@@ -638,13 +637,13 @@ def test_bad_input_gives_clear_value_errors(tmp_path):
 
 
 def test_missing_build_tools_give_install_hints(monkeypatch, tmp_path):
-    monkeypatch.setattr(exporter.shutil, "which", lambda name: None)
+    monkeypatch.setattr(build.shutil, "which", lambda name: None)
     monkeypatch.setitem(sys.modules, "cmake", None)
     with pytest.raises(FMUBuildError, match=r"no 'cmake' program on PATH.*pip install cmake"):
         export_fmu("unicycle", tmp_path / "u.fmu")
     monkeypatch.delitem(sys.modules, "cmake")
     monkeypatch.delenv("CC", raising=False)
-    monkeypatch.setattr(exporter, "_find_cmake", lambda: "cmake")
+    monkeypatch.setattr(build, "_find_cmake", lambda: "cmake")
     with pytest.raises(FMUBuildError, match=r"no C compiler found.*apt-get install gcc"):
         export_fmu("unicycle", tmp_path / "u.fmu")
     assert not (tmp_path / "u.fmu").exists()

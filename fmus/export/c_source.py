@@ -1,0 +1,119 @@
+"""The C sources of an exported FMU: the model generated from the plant's sympy expressions and the
+static runtime, both rendered from the templates in ``templates/``.
+
+``model.h``/``model.c``: f, g, the exact Jacobian and the parameter checks (``sympy.ccode`` after
+``cse``), the variables' names, units, start values and ranges. ``fmi2.c``/``fmi3.c``: the FMI API of
+either version around the shared runtime (``templates/runtime.c``). The placeholder scheme is described
+in each template's head comment and implemented by :func:`render`.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from importlib.resources import files
+from typing import Sequence
+
+import sympy as sp
+
+from blocks.symbolic import SymbolicPlant
+
+from .identity import GENERATION_TOOL, TOKEN_PLACEHOLDER
+from .layout import Layout
+
+__all__ = ["render", "model_sources", "runtime_source", "RUNTIME_FILES"]
+
+#: the FMI API file of each version (in sources/ of the FMU)
+RUNTIME_FILES = {"2.0": "fmi2.c", "3.0": "fmi3.c"}
+_PLACEHOLDER = re.compile(r"@([A-Z][A-Z0-9_]*)@")
+_NOTES_END = "end of template notes */\n"
+
+
+def render(template: str, **values: str) -> str:
+    """The template ``templates/<template>`` without its head comment, each ``@NAME@`` replaced by ``values[NAME]``."""
+    text = (files(__package__) / "templates" / template).read_text(encoding="utf-8")
+    _, found, body = text.partition(_NOTES_END)
+    if not found:
+        raise ValueError(f"template {template}: no head comment ending with {_NOTES_END.strip()!r}")
+    wanted = set(_PLACEHOLDER.findall(body))
+    if wanted != set(values):
+        raise ValueError(f"template {template}: placeholders {sorted(wanted)}, values given for {sorted(values)}")
+    return _PLACEHOLDER.sub(lambda match: values[match.group(1)], body)
+
+
+def runtime_source(version: str) -> str:
+    """``fmi2.c`` or ``fmi3.c``: the FMI API of ``version`` with the shared runtime."""
+    return render(RUNTIME_FILES[version], RUNTIME=render("runtime.c"))
+
+
+def _c_string(text: str) -> str:
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", " ") + '"'
+
+
+def _c_double(value: float | None, default: str = "0.0") -> str:
+    if value is None:
+        return default
+    if math.isinf(value):
+        return "HUGE_VAL" if value > 0 else "-HUGE_VAL"
+    return repr(float(value))
+
+
+def _c_body(exprs: Sequence[sp.Expr], target: str, skip_zeros: bool) -> str:
+    """C statements computing target[k] = exprs[k] with common sub-expressions hoisted, one per line."""
+    indexed = [(k, e) for k, e in enumerate(exprs) if not (skip_zeros and e == 0)]
+    replacements, reduced = sp.cse([e for _, e in indexed], symbols=sp.numbered_symbols("t"))
+    lines = [f"    const double {sp.ccode(sym)} = {sp.ccode(expr)};" for sym, expr in replacements]
+    lines += [f"    {target}[{k}] = {sp.ccode(expr)};" for (k, _), expr in zip(indexed, reduced)]
+    return "\n".join(lines)
+
+
+def model_sources(plant: SymbolicPlant, layout: Layout, has_cs: bool, has_me: bool) -> dict[str, str]:
+    """``model.h`` and ``model.c`` of ``plant``: {file name: text}."""
+    nx, nu, ny, npar = plant.n_states, plant.n_inputs, plant.n_outputs, len(plant.parameters)
+    xs = sp.IndexedBase("x", shape=(nx,))
+    us = sp.IndexedBase("u", shape=(max(nu, 1),))
+    ps = sp.IndexedBase("p", shape=(max(npar, 1),))
+    to_c = {s: xs[i] for i, s in enumerate(plant.state_symbols)}
+    to_c.update({s: us[i] for i, s in enumerate(plant.input_symbols)})
+    to_c.update({s: ps[i] for i, s in enumerate(plant.parameter_symbols)})
+
+    def c(exprs):
+        return [sp.sympify(e).xreplace(to_c) for e in exprs]
+
+    jac = plant.jacobian_expressions()
+    n_cols = nx + nu
+    top = jac["dfdx"].row_join(jac["dfdu"]) if nu else jac["dfdx"]
+    bottom = (jac["dgdx"].row_join(jac["dgdu"]) if nu else jac["dgdx"]) if ny else sp.zeros(0, n_cols)
+    full = top.col_join(bottom) if ny else top
+    head = dict(GENERATION_TOOL=GENERATION_TOOL, PLANT=plant.name, DESCRIPTION=plant.description.replace("*/", "* /"))
+
+    header = render(
+        "model.h", **head, NAME_STRING=_c_string(plant.name), TOKEN_STRING=_c_string(TOKEN_PLACEHOLDER),
+        HAS_CS=str(int(has_cs)), HAS_ME=str(int(has_me)), NX=str(nx), NU=str(nu), NY=str(ny), NP=str(npar),
+        STEP_IN_LIST=", rk4_step" if has_cs else "", VR_X=str(layout.vr_x), VR_DX=str(layout.vr_dx),
+        VR_U=str(layout.vr_u), VR_Y=str(layout.vr_y), VR_P=str(layout.vr_p),
+        VR_STEP_LINE=f"#define VR_STEP {layout.vr_step}" if has_cs else "/* no VR_STEP: Model Exchange only */",
+        N_VR=str(layout.n_vr))
+
+    checks = []
+    for con in plant.constraints:
+        condition = sp.ccode(con.condition.xreplace(to_c))
+        used = [(i, s) for i, s in enumerate(plant.parameter_symbols) if s in con.condition.free_symbols]
+        fmt = ", ".join(f"{s.name}=%.17g" for _, s in used)
+        text = f"plant '{plant.name}': parameters violate {con.text} ({fmt}): {con.message}"
+        args = "".join(f", p[{i}]" for i, _ in used)
+        checks.append(f"    if (!({condition})) {{\n"
+                      f"        snprintf(message, size, {_c_string(text.replace('%', '%%').replace('%%.17g', '%.17g'))}{args});\n"
+                      f"        return 1;\n    }}\n")
+    source = render(
+        "model.c", **head,
+        NAMES=",\n    ".join(_c_string(v.name) for v in layout.variables),
+        UNITS=",\n    ".join(_c_string("" if v.unit is None else " " + v.unit) for v in layout.variables),
+        STARTS=", ".join(_c_double(v.start) for v in layout.variables),
+        MINS=", ".join(_c_double(v.min, "-HUGE_VAL") for v in layout.variables),
+        MAXS=", ".join(_c_double(v.max, "HUGE_VAL") for v in layout.variables),
+        DERIVATIVES=_c_body(c(plant.derivative_expressions), "dx", False),
+        OUTPUTS=_c_body(c(plant.output_expressions), "y", False),
+        JACOBIAN=_c_body(c(list(full)), "jac", True),
+        CHECKS="".join(checks))
+    return {"model.h": header, "model.c": source}

@@ -1,0 +1,144 @@
+"""The exported FMU as a whole: the options checked, its files (:func:`fmu_files`) and the archive
+with the platform binary (:func:`export_fmu`)."""
+
+from __future__ import annotations
+
+import datetime as _dt
+import math
+import os
+import tempfile
+from pathlib import Path
+from typing import Iterable
+
+from blocks.symbolic import SymbolicPlant
+
+from .build import build_binary, fmpy_c_code_dir, zip_archive
+from .c_source import RUNTIME_FILES, model_sources, runtime_source
+from .identity import TOKEN_PLACEHOLDER, content_token, timestamp as _timestamp
+from .layout import variable_layout
+from .model_description import build_description, model_description
+
+__all__ = ["SUPPORTED_VERSIONS", "SUPPORTED_INTERFACES", "fmu_files", "export_fmu"]
+
+SUPPORTED_VERSIONS = ("2.0", "3.0")
+SUPPORTED_INTERFACES = ("cs", "me")
+#: the standard FMI headers copied from FMPy into sources/
+_HEADERS = {
+    "2.0": ("fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h"),
+    "3.0": ("fmi3Functions.h", "fmi3FunctionTypes.h", "fmi3PlatformTypes.h"),
+}
+
+
+def _resolve_plant(plant: SymbolicPlant | str) -> SymbolicPlant:
+    if isinstance(plant, SymbolicPlant):
+        return plant
+    if isinstance(plant, str):
+        from blocks.robots.models import PLANTS
+
+        if plant not in PLANTS:
+            raise ValueError(f"unknown plant {plant!r}; exportable plants: {', '.join(sorted(PLANTS))}")
+        return PLANTS[plant]()
+    raise TypeError(f"plant must be a SymbolicPlant or a plant name, got {type(plant).__name__}")
+
+
+def _resolve_version(fmi_version: str) -> str:
+    version = str(fmi_version).strip()
+    if version in ("2", "3"):
+        version += ".0"
+    if version not in SUPPORTED_VERSIONS:
+        raise ValueError(f"unsupported FMI version {fmi_version!r}; supported: {', '.join(SUPPORTED_VERSIONS)}")
+    return version
+
+
+def _resolve_interfaces(interfaces: str | Iterable[str]) -> tuple[str, ...]:
+    items = interfaces.split(",") if isinstance(interfaces, str) else list(interfaces)
+    chosen = []
+    for item in items:
+        key = str(item).strip().lower()
+        if key not in SUPPORTED_INTERFACES:
+            raise ValueError(f"unknown FMU interface {item!r}; use 'cs' (Co-Simulation) and/or 'me' (Model Exchange)")
+        if key not in chosen:
+            chosen.append(key)
+    if not chosen:
+        raise ValueError("no FMU interface given; use 'cs' (Co-Simulation) and/or 'me' (Model Exchange)")
+    return tuple(k for k in SUPPORTED_INTERFACES if k in chosen)
+
+
+def fmu_files(plant: SymbolicPlant | str, fmi_version: str = "2.0", interfaces: str | Iterable[str] = ("cs", "me"),
+              *, start_time: float = 0.0, stop_time: float = 10.0, step_size: float = 1e-2,
+              tolerance: float = 1e-6, internal_step: float | None = None,
+              timestamp: _dt.datetime | None = None) -> dict[str, bytes]:
+    """The text files of the FMU (modelDescription.xml and sources/*) without the binary."""
+    plant = _resolve_plant(plant)
+    version = _resolve_version(fmi_version)
+    chosen = _resolve_interfaces(interfaces)
+    for label, value in (("start_time", start_time), ("stop_time", stop_time), ("step_size", step_size),
+                         ("tolerance", tolerance)):
+        if not math.isfinite(float(value)):
+            raise ValueError(f"plant '{plant.name}': {label} must be finite, got {value!r}")
+    if not stop_time > start_time or not step_size > 0 or not tolerance > 0:
+        raise ValueError(f"plant '{plant.name}': need stop_time > start_time, step_size > 0 and tolerance > 0 "
+                         f"(got {start_time}, {stop_time}, {step_size}, {tolerance})")
+    internal = float(step_size if internal_step is None else internal_step)
+    if not (internal > 0 and math.isfinite(internal)):
+        raise ValueError(f"plant '{plant.name}': internal_step must be positive and finite, got {internal_step!r}")
+    has_cs, has_me = "cs" in chosen, "me" in chosen
+    layout = variable_layout(plant, has_cs, internal)
+    experiment = (float(start_time), float(stop_time), float(step_size), float(tolerance))
+    runtime_name = RUNTIME_FILES[version]
+    sources = ["model.c", runtime_name]
+    texts = model_sources(plant, layout, has_cs, has_me)
+    texts[runtime_name] = runtime_source(version)
+    files = {f"sources/{name}": text.encode() for name, text in texts.items()}
+    for header in _HEADERS[version]:
+        files[f"sources/{header}"] = (fmpy_c_code_dir() / header).read_bytes()
+    if version == "3.0":
+        files["sources/buildDescription.xml"] = build_description(plant, sources).encode()
+
+    def description(token: str, stamp: str) -> bytes:
+        return model_description(version, plant, layout, chosen, token, stamp, experiment, sources).encode()
+
+    files["modelDescription.xml"] = description(TOKEN_PLACEHOLDER, "1970-01-01T00:00:00Z")
+    token = content_token(files)
+    files = {name: data.replace(TOKEN_PLACEHOLDER.encode(), token.encode()) for name, data in files.items()}
+    files["modelDescription.xml"] = description(token, _timestamp(timestamp))
+    return files
+
+
+def export_fmu(plant: SymbolicPlant | str, path: str | os.PathLike, fmi_version: str = "2.0",
+               interfaces: str | Iterable[str] = ("cs", "me"), *, binary: bool = True, start_time: float = 0.0,
+               stop_time: float = 10.0, step_size: float = 1e-2, tolerance: float = 1e-6,
+               internal_step: float | None = None, timestamp: _dt.datetime | None = None,
+               work_dir: str | os.PathLike | None = None) -> Path:
+    """Write ``plant`` as an FMU to ``path`` and return the path.
+
+    plant : a SymbolicPlant or a name from ``blocks.robots.models.PLANTS``.
+    fmi_version : "2.0" or "3.0".
+    interfaces : "cs" (Co-Simulation) and/or "me" (Model Exchange), or "cs,me".
+    binary : build the binary for this platform (needs cmake and a C compiler);
+        False writes a source-only FMU.
+    start_time, stop_time, step_size, tolerance : the DefaultExperiment (s).
+    internal_step : default of the CS parameter ``rk4_step`` (s); step_size if None.
+    timestamp : generationDateAndTime (now, or $SOURCE_DATE_EPOCH, if None).
+    work_dir : where to stage and build (a temporary directory if None).
+    """
+    plant = _resolve_plant(plant)
+    path = Path(path)
+    files = fmu_files(plant, fmi_version, interfaces, start_time=start_time, stop_time=stop_time,
+                      step_size=step_size, tolerance=tolerance, internal_step=internal_step, timestamp=timestamp)
+    if not path.parent.is_dir():
+        raise ValueError(f"cannot write the FMU of plant '{plant.name}' to {path}: "
+                         f"directory {path.parent} does not exist")
+    if binary:
+        with tempfile.TemporaryDirectory(dir=work_dir, prefix=f"fmu-{plant.name}-") as tmp:
+            stage = Path(tmp) / "fmu"
+            for name, data in files.items():
+                target = stage / name
+                target.parent.mkdir(parents=True, exist_ok=True)
+                target.write_bytes(data)
+            build_binary(stage, Path(tmp) / "build", plant.name)
+            for binary_path in sorted((stage / "binaries").rglob("*")):
+                if binary_path.is_file():
+                    files[binary_path.relative_to(stage).as_posix()] = binary_path.read_bytes()
+    path.write_bytes(zip_archive(files))
+    return path
