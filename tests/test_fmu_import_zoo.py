@@ -212,7 +212,7 @@ def test_a_binary_without_the_optional_functions_still_loads_and_runs(zoo):
         with pytest.raises(FmuError, match="cannot get and set its state"):
             blk.get_state()
         with pytest.raises(FmuError, match="does not export the FMI function fmi2GetFMUstate"):
-            blk._call("fmi2GetFMUstate", blk.c, None)
+            blk._fmi.get_fmu_state()  # past the can_roll_back check: the binding names the function
     finally:
         blk.stop()
 

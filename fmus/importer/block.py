@@ -1,4 +1,4 @@
-"""Any FMI 2.0 or 3.0 FMU as a block: :class:`FmuBlock`.
+"""Any FMI 2.0 or 3.0 FMU as a block: :class:`FmuBlock` (the FMI calls of each version in :mod:`.fmi2`, :mod:`.fmi3`).
 
 Ports come from the model description, named as the FMU names its variables
 (``inertia1.w``, ``x[2]``; the diagram splits ``"block.port"`` at the first dot
@@ -28,118 +28,20 @@ the master calls also when a run fails.
 from __future__ import annotations
 
 import math
-import re
-from ctypes import byref, c_bool, c_double, c_float, c_int, c_int8, c_int16, c_int32, c_int64, \
-    c_uint, c_uint8, c_uint16, c_uint32, c_uint64, c_void_p
+from ctypes import c_double, c_uint
 
 from blocks.core import Block, BlockError, ParameterError, Port, TerminateSimulation
 from blocks.units import port_unit
 from .archive import FmuError, check_binary, read_archive, remove_unpacked, unpack
 from .binding import STATUS, load, release
+from .fmi2 import Fmi2
+from .fmi3 import Fmi3
+from .variables import FLOATS, Group, declared_unit, number, size, vector_ports
 
 __all__ = ["FmuBlock", "FmuError"]
 
-#: FMI 3.0 type -> (ctypes type, getter/setter suffix)
-_TYPES3 = {"Float64": (c_double, "Float64"), "Float32": (c_float, "Float32"), "Int8": (c_int8, "Int8"),
-           "UInt8": (c_uint8, "UInt8"), "Int16": (c_int16, "Int16"), "UInt16": (c_uint16, "UInt16"),
-           "Int32": (c_int32, "Int32"), "UInt32": (c_uint32, "UInt32"), "Int64": (c_int64, "Int64"),
-           "UInt64": (c_uint64, "UInt64"), "Enumeration": (c_int64, "Int64"), "Boolean": (c_bool, "Boolean")}
-#: FMI 2.0 type -> (ctypes type, getter/setter suffix)
-_TYPES2 = {"Real": (c_double, "Real"), "Integer": (c_int, "Integer"), "Enumeration": (c_int, "Integer"),
-           "Boolean": (c_int, "Boolean")}
-_FLOATS = {"Real", "Float64", "Float32"}
-_INDEXED = re.compile(r"^(.*)\[(\d+)\]$")
-
-
-#: Range of each integer type (values beyond 2**53 are not exact as the diagram's floats anyway)
-_INT_RANGE = {"Integer": (-2**31, 2**31 - 1), "Enumeration": (-2**63, 2**63 - 1), "Int8": (-2**7, 2**7 - 1),
-              "UInt8": (0, 2**8 - 1), "Int16": (-2**15, 2**15 - 1), "UInt16": (0, 2**16 - 1),
-              "Int32": (-2**31, 2**31 - 1), "UInt32": (0, 2**32 - 1), "Int64": (-2**63, 2**63 - 1),
-              "UInt64": (0, 2**64 - 1)}
-
-
-def _to_c(vtype: str):
-    """How a diagram float becomes the variable's C value (integers checked against their type's range)."""
-    if vtype in _FLOATS:
-        return float
-    if vtype == "Boolean":
-        return lambda v: 1 if v > 0.5 else 0
-    lo, hi = _INT_RANGE[vtype]
-
-    def integer(v):
-        i = int(round(float(v)))
-        if not lo <= i <= hi:
-            raise ValueError(f"{v!r} is outside the range of {vtype}, [{lo}, {hi}]")
-        return i
-    return integer
-
-
-def _size(var, structural=None) -> int:
-    """Number of values of a variable: 1, or the product of its dimensions, each a fixed ``start``
-    or the value of a structural parameter (``structural``: value reference -> value)."""
-    n = 1
-    for d in var.dimensions:
-        if d.start is not None:
-            n *= int(d.start)
-        elif structural is not None and d.valueReference in structural:
-            n *= int(structural[d.valueReference])
-        else:
-            raise FmuError(f"variable {var.name!r}: its dimension's structural parameter "
-                           f"(value reference {d.valueReference}) has no value")
-    return n
-
-
-def _number(text, vtype):
-    if text is None:
-        return None
-    if vtype == "Boolean":
-        return 1.0 if str(text).strip().lower() in ("true", "1") else 0.0
-    return float(text)
-
-
-class _Group:
-    """Variables of one type read or written in one FMI call (ctypes buffers made once).
-
-    ``entries`` map the buffer onto the ports: ``(port index, offset in the port, size)`` per variable.
-    """
-
-    def __init__(self, fmu, version: str, vtype: str, variables, write: bool, sizes, entries=None):
-        ctype, suffix = (_TYPES2 if version == "2" else _TYPES3)[vtype]
-        self.vars = list(variables)
-        self.n = sum(sizes)
-        self.vr = (c_uint * len(self.vars))(*[v.valueReference for v in self.vars])
-        self.values = (ctype * self.n)()
-        self.name = f"fmi{version}{'Set' if write else 'Get'}{suffix}"
-        self.fn = fmu._functions[self.name]
-        self.convert = _to_c(vtype)
-        self.version = version
-        self.entries = entries or []
-        self.continuous = all(v.variability == "continuous" for v in self.vars)
-
-    def call(self, component):
-        if self.version == "2":
-            return self.fn(component, self.vr, len(self.vars), self.values)
-        return self.fn(component, self.vr, len(self.vars), self.values, self.n)
-
-
-def _vector_ports(variables):
-    """Group scalarised arrays ``a[1]``..``a[n]`` (same type, all present) into one port ``a``.
-
-    Returns ``[(port name, [variables])]`` in the order of first appearance.
-    """
-    groups: dict[str, list] = {}
-    for var in variables:
-        m = _INDEXED.match(var.name)
-        key = m.group(1) if m and not var.dimensions else var.name
-        groups.setdefault(key, []).append(var)
-    out = []
-    for key, vs in groups.items():
-        indices = [int(_INDEXED.match(v.name).group(2)) if _INDEXED.match(v.name) else None for v in vs]
-        if len(vs) > 1 and indices == list(range(1, len(vs) + 1)) and len({v.type for v in vs}) == 1:
-            out.append((key, vs))
-        else:
-            out.extend((v.name, [v]) for v in vs)
-    return out
+#: the instance class of each FMI major version
+_VERSIONS = {"2": Fmi2, "3": Fmi3}
 
 
 class FmuBlock(Block):
@@ -171,6 +73,8 @@ class FmuBlock(Block):
         self.path, md = read_archive(path)
         self.md = md
         self.version = md.fmiVersion[0]
+        self._fmi_class = _VERSIONS[self.version]
+        self._fmi = None  # the running Instance, from start to stop
         have = [k for k, v in (("cs", md.coSimulation), ("me", md.modelExchange),
                                ("se", getattr(md, "scheduledExecution", None))) if v is not None]
         if interface == "auto":
@@ -191,7 +95,7 @@ class FmuBlock(Block):
         self.start_values: dict[str, float] = {}
         for name, value in (parameters or {}).items():
             self.set_parameter(name, value)
-        self.structural = {v.valueReference: _number(self.parameter_values.get(v.name, v.start), v.type)
+        self.structural = {v.valueReference: number(self.parameter_values.get(v.name, v.start), v.type)
                            for v in md.modelVariables if v.causality == "structuralParameter"}
         self._ports(vectors)
         for name, value in (start or {}).items():
@@ -209,25 +113,21 @@ class FmuBlock(Block):
         else:
             self.hybrid = True
             self.needs_completed_step = bool(md.modelExchange.needsCompletedIntegratorStep)
-            if self.version == "2":
-                self.n_states, self.n_events = md.numberOfContinuousStates, md.numberOfEventIndicators
-            else:
-                self.n_states = sum(self.size(d.variable) for d in md.derivatives)
-                self.n_events = sum(self.size(e.variable) for e in md.eventIndicators)
+            self.n_states, self.n_events = self._fmi_class.counts(md, self.size)
 
     # -- declaration -----------------------------------------------------------------
     def _ports(self, vectors: bool):
         md = self.md
-        usable = set(_TYPES2 if self.version == "2" else _TYPES3) | _FLOATS
+        usable = set(self._fmi_class.types) | FLOATS
         ins = [v for v in md.modelVariables if v.causality == "input" and v.type in usable]
         outs = [v for v in md.modelVariables if v.causality == "output" and v.type in usable]
-        group = _vector_ports if vectors else (lambda vs: [(v.name, [v]) for v in vs])
+        group = vector_ports if vectors else (lambda vs: [(v.name, [v]) for v in vs])
         self.in_ports, self.out_ports = group(ins), group(outs)
         port_of = {v.name: name for name, vs in self.in_ports for v in vs}
         deps = {u.variable.name: u.dependencies for u in md.outputs}
 
         def port(name, vs, depends=False):
-            units = [v.unit or _declared_unit(v) for v in vs]
+            units = [v.unit or declared_unit(v) for v in vs]
             unit = None if None in units else port_unit(units)
             size = sum(self.size(v) for v in vs)
             on = None
@@ -242,7 +142,7 @@ class FmuBlock(Block):
 
     def size(self, var) -> int:
         """How many values the variable ``var`` holds (FMI 3.0 arrays, structural parameters included)."""
-        return _size(var, self.structural)
+        return size(var, self.structural)
 
     def set_parameter(self, name: str, value) -> None:
         """Set a parameter before the FMU starts; min/max checked. Structural parameters (array
@@ -278,7 +178,7 @@ class FmuBlock(Block):
                 raise ParameterError(f"FMU {self.path.name!r}: {var.name} = {value!r} must be a string")
             return
         vals = value if isinstance(value, (list, tuple)) else [value]
-        lo, hi = _number(var.min, var.type), _number(var.max, var.type)
+        lo, hi = number(var.min, var.type), number(var.max, var.type)
         for v in vals:
             if isinstance(v, str) or not math.isfinite(float(v)):
                 raise ParameterError(f"FMU {self.path.name!r}: {var.name} = {value!r} must be a finite number")
@@ -306,34 +206,26 @@ class FmuBlock(Block):
         self.fmu = fmu = load(self.md, self.folder, self.interface, name, self.logging)
         self.log = fmu.log
         self.c = fmu.component
+        self._fmi = fmi = self._fmi_class(fmu, self._check)
         self.t = t0
-        v = self.version
         self._in = self._groups(self.in_ports, True)
         self._out = self._groups(self.out_ports, False)
         # model exchange: discrete inputs may only be set in event mode (diagrams.events makes one)
         self._in_continuous = [g for g in self._in if self.interface == "cs" or g.continuous]
         self._in_discrete = [g for g in self._in if g not in self._in_continuous]
         self.discrete_inputs = bool(self._in_discrete)
-        if v == "2":
-            self._call("fmi2SetupExperiment", self.c, self.tolerance is not None, self.tolerance or 0.0,
-                       t0, False, 0.0)
+        fmi.setup_experiment(self.tolerance, t0)
         self._apply_values()
-        if v == "2":
-            self._call("fmi2EnterInitializationMode", self.c)
-        else:
-            self._call("fmi3EnterInitializationMode", self.c, self.tolerance is not None,
-                       self.tolerance or 0.0, t0, False, 0.0)
-        self._call(f"fmi{v}ExitInitializationMode", self.c)
+        fmi.enter_initialization_mode(self.tolerance, t0)
+        fmi.exit_initialization_mode()
         if self.interface == "me":
             self._me_buffers()
             self._forget_point()
             self._d_set = None
             self.next_time = None
             self._event_iteration()
-            self._call(f"fmi{v}EnterContinuousTimeMode", self.c)
+            fmi.enter_continuous_time_mode()
             self._x0 = self._get_states()
-        elif v == "3":
-            self._step_flags = [c_bool(), c_bool(), c_bool(), c_double()]
 
     def _groups(self, ports, write):
         by_type: dict[tuple, list] = {}
@@ -343,7 +235,7 @@ class FmuBlock(Block):
                 key = (var.type, var.variability == "continuous")
                 by_type.setdefault(key, []).append((var, (p, offset, self.size(var))))
                 offset += self.size(var)
-        return [_Group(self.fmu, self.version, t, [v for v, _ in items], write, [e[2] for _, e in items],
+        return [Group(self._fmi, t, [v for v, _ in items], write, [e[2] for _, e in items],
                        [e for _, e in items]) for (t, _), items in by_type.items()]
 
     def _apply_values(self):
@@ -351,10 +243,8 @@ class FmuBlock(Block):
         in configuration mode)."""
         values = {**self.start_values, **self.parameter_values}
         structural = {n: v for n, v in values.items() if self.by_name[n].causality == "structuralParameter"}
-        if structural and self.version == "3":
-            self._call("fmi3EnterConfigurationMode", self.c)
-            self._set_values(structural)
-            self._call("fmi3ExitConfigurationMode", self.c)
+        if structural:
+            self._fmi.configure(lambda: self._set_values(structural))
             values = {n: v for n, v in values.items() if n not in structural}
         self._set_values(values)
 
@@ -367,9 +257,9 @@ class FmuBlock(Block):
             if vtype == "String":
                 self.fmu.setString([v.valueReference for v in vs], [values[v.name] for v in vs])
                 continue
-            if vtype not in (_TYPES2 if self.version == "2" else _TYPES3) and vtype not in _FLOATS:
+            if vtype not in self._fmi.types and vtype not in FLOATS:
                 raise BlockError(f"FMU {self.path.name!r}: cannot set {vs[0].name!r} of type {vtype}")
-            g = _Group(self.fmu, self.version, vtype, vs, True, [self.size(v) for v in vs])
+            g = Group(self._fmi, vtype, vs, True, [self.size(v) for v in vs])
             flat = []
             for var in vs:
                 val = values[var.name]
@@ -383,28 +273,19 @@ class FmuBlock(Block):
         self._x = (c_double * max(n, 1))()
         self._dx = (c_double * max(n, 1))()
         self._z = (c_double * max(m, 1))()
-        fmu, v = self.fmu, self.version
-        if v == "2":
-            from fmpy.fmi2 import fmi2EventInfo
-            self._info = fmi2EventInfo()
-            self._f_dx = fmu._functions["fmi2GetDerivatives"]
-        else:
-            self._flags = [c_bool() for _ in range(5)] + [c_double()]
-            self._f_dx = fmu._functions["fmi3GetContinuousStateDerivatives"]
-        self._f_time = fmu._functions[f"fmi{v}SetTime"]
-        self._f_setx = fmu._functions[f"fmi{v}SetContinuousStates"]
-        self._f_z = fmu._functions[f"fmi{v}GetEventIndicators"]
+        self._f_time, self._f_setx, self._f_dx, self._f_z = self._fmi.continuous_time_functions()
 
     def stop(self) -> None:
-        fmu, self.fmu = self.fmu, None
+        fmu, fmi, self.fmu, self._fmi = self.fmu, self._fmi, None, None
         try:
             if fmu is not None:
+                fmi = fmi or self._fmi_class(fmu, self._check)
                 try:
-                    getattr(fmu, f"fmi{self.version}Terminate")(fmu.component)
+                    fmi.terminate()
                 except Exception:  # noqa: BLE001 - an FMU in error may refuse; free it anyway
                     pass
                 try:
-                    getattr(fmu, f"fmi{self.version}FreeInstance")(fmu.component)
+                    fmi.free_instance()
                 finally:
                     release(fmu)
                     fmu.freeLibrary()
@@ -419,12 +300,6 @@ class FmuBlock(Block):
             pass
 
     # -- errors ----------------------------------------------------------------------
-    def _call(self, function, *args):
-        """Call an FMI function (bound on first use) and check its status."""
-        status = self.fmu._functions[function](*args)
-        self._check(status, function)
-        return status
-
     def _check(self, status, function):
         if status is not None and status > 1:
             self._fail(function, status)
@@ -470,7 +345,7 @@ class FmuBlock(Block):
     def _get_states(self):
         if not self.n_states:
             return []
-        self._call(f"fmi{self.version}GetContinuousStates", self.c, self._x, self.n_states)
+        self._fmi.get_continuous_states(self._x, self.n_states)
         return list(self._x)
 
     def _set_point(self, t, x, u):
@@ -529,26 +404,9 @@ class FmuBlock(Block):
             self._set_inputs(u)
             if slopes is not None and self.can_interpolate_inputs:
                 self._set_input_derivatives(slopes)
-        if self.version == "2":
-            status = self.fmu._functions["fmi2DoStep"](self.c, t, h, True)
-            if status == 2 and self._terminated2():  # Discard: the FMU may have ended the simulation
-                raise TerminateSimulation(self._terminate_message(f"in the step from t = {t:g} s"))
-            self._check(status, "fmi2DoStep")
-        else:
-            f = self._step_flags
-            self._call("fmi3DoStep", self.c, t, h, True, byref(f[0]), byref(f[1]), byref(f[2]), byref(f[3]))
-            if f[1].value:
-                raise TerminateSimulation(self._terminate_message(f"in the step from t = {t:g} s"))
+        if self._fmi.do_step(t, h):
+            raise TerminateSimulation(self._terminate_message(f"in the step from t = {t:g} s"))
         self.t = t + h
-
-    def _terminated2(self) -> bool:
-        """FMI 2.0 after a discarded step: ``fmi2GetBooleanStatus(fmi2Terminated)``, if the FMU answers."""
-        flag = c_int()
-        try:
-            status = self.fmu._functions["fmi2GetBooleanStatus"](self.c, 3, byref(flag))
-        except FmuError:  # not exported: an optional query
-            return False
-        return status in (0, 1) and bool(flag.value)
 
     def _terminate_message(self, where: str) -> str:
         return (f"FMU {self.fmu.instanceName!r} ended the simulation {where} (terminateSimulation); "
@@ -558,7 +416,7 @@ class FmuBlock(Block):
     @property
     def can_interpolate_inputs(self) -> bool:
         return self.interface == "cs" and bool(getattr(self.kind, "canInterpolateInputs", False)) \
-            and self.version == "2"
+            and self._fmi_class.input_derivatives
 
     @property
     def output_derivative_order(self) -> int:
@@ -569,13 +427,11 @@ class FmuBlock(Block):
         for (_, vs), s in zip(self.in_ports, slopes):
             if s is not None:
                 for j, var in enumerate(vs):
-                    if var.type in _FLOATS and not var.dimensions:
+                    if var.type in FLOATS and not var.dimensions:
                         vrs.append(var.valueReference)
                         ders.append(float(s[j]))
         if vrs:
-            n = len(vrs)
-            self._call("fmi2SetRealInputDerivatives", self.c, (c_uint * n)(*vrs), n, (c_int * n)(*[1] * n),
-                       (c_double * n)(*ders))
+            self._fmi.set_input_derivatives(vrs, ders)
 
     def output_derivatives(self, port: str) -> list:
         """First time derivatives of an output port of a co-simulation FMU (``maxOutputDerivativeOrder``
@@ -586,14 +442,11 @@ class FmuBlock(Block):
         out = []
         for var in dict(self.out_ports)[port]:
             n = self.size(var)
-            if var.type not in _FLOATS:
+            if var.type not in FLOATS:
                 out.extend([0.0] * n)
                 continue
             values, vr = (c_double * n)(), (c_uint * 1)(var.valueReference)
-            if self.version == "2":
-                self._call("fmi2GetRealOutputDerivatives", self.c, vr, 1, (c_int * 1)(1), values)
-            else:
-                self._call("fmi3GetOutputDerivatives", self.c, vr, 1, (c_int32 * 1)(1), values, n)
+            self._fmi.get_output_derivatives(vr, values, n)
             out.extend(values)
         return out
 
@@ -606,21 +459,16 @@ class FmuBlock(Block):
         """A snapshot of the FMU (``GetFMUstate``), with the block's time; free it with :meth:`free_state`."""
         if not self.can_roll_back:
             raise FmuError(f"FMU {self.path.name!r} cannot get and set its state (canGetAndSetFMUstate is false)")
-        state = c_void_p()
-        v = self.version
-        self._call(f"fmi{v}Get{'FMUstate' if v == '2' else 'FMUState'}", self.c, byref(state))
-        return (state, self.t)
+        return (self._fmi.get_fmu_state(), self.t)
 
     def set_state(self, snapshot) -> None:
         """Roll the FMU back to a snapshot of :meth:`get_state`."""
-        v = self.version
-        self._call(f"fmi{v}Set{'FMUstate' if v == '2' else 'FMUState'}", self.c, snapshot[0])
+        self._fmi.set_fmu_state(snapshot[0])
         self.t = snapshot[1]
 
     def free_state(self, snapshot) -> None:
-        v = self.version
         if self.fmu is not None:
-            self._call(f"fmi{v}Free{'FMUstate' if v == '2' else 'FMUState'}", self.c, byref(snapshot[0]))
+            self._fmi.free_fmu_state(snapshot[0])
 
     # -- events (model exchange) -------------------------------------------------------
     def next_event_time(self) -> float | None:
@@ -638,15 +486,10 @@ class FmuBlock(Block):
     def completed_step(self, t, x, u) -> bool:
         """``CompletedIntegratorStep`` at an accepted step's end; True if the FMU asks for an event."""
         self._set_point(t, x, u)
-        if self.version == "2":
-            enter, term = c_int(), c_int()
-            self._call("fmi2CompletedIntegratorStep", self.c, True, byref(enter), byref(term))
-        else:
-            enter, term = c_bool(), c_bool()
-            self._call("fmi3CompletedIntegratorStep", self.c, True, byref(enter), byref(term))
-        if term.value:
+        enter, term = self._fmi.completed_integrator_step()
+        if term:
             raise TerminateSimulation(self._terminate_message(f"at t = {t:g} s"))
-        return bool(enter.value)
+        return enter
 
     def input_event(self, u) -> bool:
         """True if a discrete input differs from the value the FMU has: it is set at an event."""
@@ -658,13 +501,12 @@ class FmuBlock(Block):
     def handle_event(self, t, x, u):
         """Event mode at ``t``: discrete inputs set, the event iteration; returns the continuous states after it."""
         self._set_point(t, x, u)
-        v = self.version
-        self._call(f"fmi{v}EnterEventMode", self.c)
+        self._fmi.enter_event_mode()
         if self._in_discrete and u is not None:
             self._d_set = self._discrete_values(u)
             self._set_inputs(u, self._in_discrete)
         changed = self._event_iteration()
-        self._call(f"fmi{v}EnterContinuousTimeMode", self.c)
+        self._fmi.enter_continuous_time_mode()
         self._forget_point()
         return self._get_states() if changed else list(x)
 
@@ -672,17 +514,8 @@ class FmuBlock(Block):
         """New discrete states until the FMU needs no more; records the next time event."""
         changed, fmu = False, self.fmu
         for _ in range(1000):
-            if self.version == "2":
-                info = self._info
-                self._call("fmi2NewDiscreteStates", self.c, byref(info))
-                again, term = info.newDiscreteStatesNeeded, info.terminateSimulation
-                changed |= bool(info.valuesOfContinuousStatesChanged)
-                defined, nxt = info.nextEventTimeDefined, info.nextEventTime
-            else:
-                f = self._flags
-                self._call("fmi3UpdateDiscreteStates", self.c, *[byref(b) for b in f])
-                again, term, _, vchanged, defined, nxt = (b.value for b in f)
-                changed |= bool(vchanged)
+            again, term, states_changed, defined, nxt = self._fmi.update_discrete_states()
+            changed |= states_changed
             if term:
                 raise TerminateSimulation(self._terminate_message(f"at t = {self.t:g} s"))
             if not again:
@@ -692,9 +525,3 @@ class FmuBlock(Block):
                            "converge in 1000 iterations")
         self.next_time = float(nxt) if defined else None
         return changed
-
-
-def _declared_unit(var):
-    return var.declaredType.unit if var.declaredType is not None else None
-
-
