@@ -4,8 +4,10 @@
     python -m fmus export NAME [--fmi 2.0|3.0] [--interfaces cs,me] [--out FILE.fmu] [--source-only]
     python -m fmus bench
 
-Errors print one line ``error: ...`` on stderr and exit with status 1
-(usage errors: status 2).
+Errors print one line ``error: ...`` on stderr. Exit status 2: bad arguments (an unknown command
+or option, a missing NAME, an unknown plant, FMI version or interface), nothing done; status 1: the
+export or the benchmark failed (the output folder does not exist, the binary could not be built, an
+FMU failed).
 """
 
 from __future__ import annotations
@@ -37,9 +39,18 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _error(message) -> int:
+    print(f"error: {' '.join(str(message).split(chr(10))[0].split())}", file=sys.stderr)
+    return 1
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    args = _parser().parse_args(argv)
+    parser = _parser()
+    args = parser.parse_args(argv)
     from blocks.robots.models import PLANTS
+
+    from fmus.export import FMUBuildError
+    from fmus.importer import FmuError
 
     if args.command == "list":
         for name in sorted(PLANTS):
@@ -48,19 +59,25 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command == "bench":
         from fmus.bench import run
 
-        run()
+        try:
+            run()
+        except (FMUBuildError, FmuError, OSError) as error:
+            return _error(error)
         return 0
 
-    from fmus.export import FMUBuildError, export_fmu
+    from fmus.export import export_fmu
+    from fmus.export.fmu import resolve_interfaces, resolve_plant, resolve_version
 
+    try:
+        plant = resolve_plant(args.name)
+        version, interfaces = resolve_version(args.fmi), resolve_interfaces(args.interfaces)
+    except ValueError as error:
+        parser.error(str(error))  # exit status 2
     out = args.out or f"{args.name}.fmu"
     try:
-        path = export_fmu(args.name, out, fmi_version=args.fmi, interfaces=args.interfaces,
-                          binary=not args.source_only)
+        path = export_fmu(plant, out, fmi_version=version, interfaces=interfaces, binary=not args.source_only)
     except (ValueError, FMUBuildError, OSError) as error:
-        message = " ".join(str(error).split("\n")[0].split())
-        print(f"error: {message}", file=sys.stderr)
-        return 1
+        return _error(error)
     print(path)
     return 0
 

@@ -668,19 +668,32 @@ def test_cli_lists_and_exports(tmp_path):
     assert md.fmiVersion == "3.0" and md.modelExchange is None and md.coSimulation is not None
 
 
-@pytest.mark.parametrize("args, text", [
-    (("export", "rover"), "unknown plant 'rover'"),
-    (("export", "unicycle", "--fmi", "4.0", "--source-only"), "unsupported FMI version '4.0'"),
-    (("export", "unicycle", "--interfaces", "cs,xx", "--source-only"), "unknown FMU interface 'xx'"),
-    (("export", "unicycle", "--out", "/nonexistent-dir/u.fmu", "--source-only"), "does not exist"),
-    (("export",), "usage:the following arguments are required: NAME"),
-    (("frobnicate",), "usage:invalid choice: 'frobnicate'"),
+@pytest.mark.parametrize("args, status, text", [
+    # bad arguments: status 2, nothing done
+    (("export", "rover"), 2, "unknown plant 'rover'"),
+    (("export", "unicycle", "--fmi", "4.0", "--source-only"), 2, "unsupported FMI version '4.0'"),
+    (("export", "unicycle", "--interfaces", "cs,xx", "--source-only"), 2, "unknown FMU interface 'xx'"),
+    (("export",), 2, "the following arguments are required: NAME"),
+    (("frobnicate",), 2, "invalid choice: 'frobnicate'"),
+    # the export failed: status 1
+    (("export", "unicycle", "--out", "/nonexistent-dir/u.fmu", "--source-only"), 1, "does not exist"),
 ])
-def test_cli_errors_are_one_line_without_traceback(tmp_path, args, text):
+def test_cli_errors_are_one_line_without_traceback(tmp_path, args, status, text):
     run = _cli(*args, cwd=tmp_path)
-    assert run.returncode == (2 if text.startswith("usage:") else 1)
-    text = text.removeprefix("usage:")
+    assert run.returncode == status
     lines = run.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: ") and text in lines[0]
     assert "Traceback" not in run.stderr and run.stdout == ""
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_cli_build_failure_is_status_1(tmp_path):
+    """No compiler (nor cmake) on PATH: the binary cannot be built; one line, status 1, no file."""
+    env = {**os.environ, "PYTHONPATH": str(REPO), "PATH": str(tmp_path / "empty")}
+    env.pop("CC", None)
+    run = subprocess.run([sys.executable, "-m", "fmus", "export", "unicycle"], cwd=tmp_path, env=env,
+                         capture_output=True, text=True)
+    assert run.returncode == 1, run.stderr
+    lines = run.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: cannot build the FMU binary: ") and run.stdout == ""
     assert list(tmp_path.iterdir()) == []

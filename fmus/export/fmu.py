@@ -18,7 +18,8 @@ from .identity import TOKEN_PLACEHOLDER, content_token, timestamp as _timestamp
 from .layout import variable_layout
 from .model_description import build_description, model_description
 
-__all__ = ["SUPPORTED_VERSIONS", "SUPPORTED_INTERFACES", "fmu_files", "export_fmu"]
+__all__ = ["SUPPORTED_VERSIONS", "SUPPORTED_INTERFACES", "fmu_files", "export_fmu", "resolve_plant", "resolve_version",
+           "resolve_interfaces"]
 
 SUPPORTED_VERSIONS = ("2.0", "3.0")
 SUPPORTED_INTERFACES = ("cs", "me")
@@ -29,7 +30,8 @@ _HEADERS = {
 }
 
 
-def _resolve_plant(plant: SymbolicPlant | str) -> SymbolicPlant:
+def resolve_plant(plant: SymbolicPlant | str) -> SymbolicPlant:
+    """The plant itself, or the plant of that name in ``blocks.robots.models.PLANTS`` (ValueError if none)."""
     if isinstance(plant, SymbolicPlant):
         return plant
     if isinstance(plant, str):
@@ -41,7 +43,8 @@ def _resolve_plant(plant: SymbolicPlant | str) -> SymbolicPlant:
     raise TypeError(f"plant must be a SymbolicPlant or a plant name, got {type(plant).__name__}")
 
 
-def _resolve_version(fmi_version: str) -> str:
+def resolve_version(fmi_version: str) -> str:
+    """ "2.0" or "3.0" ("2" and "3" accepted); ValueError for any other."""
     version = str(fmi_version).strip()
     if version in ("2", "3"):
         version += ".0"
@@ -50,7 +53,8 @@ def _resolve_version(fmi_version: str) -> str:
     return version
 
 
-def _resolve_interfaces(interfaces: str | Iterable[str]) -> tuple[str, ...]:
+def resolve_interfaces(interfaces: str | Iterable[str]) -> tuple[str, ...]:
+    """The interfaces of "cs,me" or ("cs", "me"), each once, in the order ("cs", "me"); ValueError if none or unknown."""
     items = interfaces.split(",") if isinstance(interfaces, str) else list(interfaces)
     chosen = []
     for item in items:
@@ -69,9 +73,9 @@ def fmu_files(plant: SymbolicPlant | str, fmi_version: str = "2.0", interfaces: 
               tolerance: float = 1e-6, internal_step: float | None = None,
               timestamp: _dt.datetime | None = None) -> dict[str, bytes]:
     """The text files of the FMU (modelDescription.xml and sources/*) without the binary."""
-    plant = _resolve_plant(plant)
-    version = _resolve_version(fmi_version)
-    chosen = _resolve_interfaces(interfaces)
+    plant = resolve_plant(plant)
+    version = resolve_version(fmi_version)
+    chosen = resolve_interfaces(interfaces)
     for label, value in (("start_time", start_time), ("stop_time", stop_time), ("step_size", step_size),
                          ("tolerance", tolerance)):
         if not math.isfinite(float(value)):
@@ -122,7 +126,7 @@ def export_fmu(plant: SymbolicPlant | str, path: str | os.PathLike, fmi_version:
     timestamp : generationDateAndTime (now, or $SOURCE_DATE_EPOCH, if None).
     work_dir : where to stage and build (a temporary directory if None).
     """
-    plant = _resolve_plant(plant)
+    plant = resolve_plant(plant)
     path = Path(path)
     files = fmu_files(plant, fmi_version, interfaces, start_time=start_time, stop_time=stop_time,
                       step_size=step_size, tolerance=tolerance, internal_step=internal_step, timestamp=timestamp)
