@@ -15,19 +15,18 @@ from diagrams import Diagram, simulate  # noqa: E402
 from diagrams import SimulationError  # noqa: E402
 from fmus import FmuBlock, FmuError, export_fmu  # noqa: E402
 
-from example_plants import mass, pendulum  # noqa: E402
+from tests.example_plants import mass, pendulum  # noqa: E402
 
 H = 1e-2
 PLANT_FACTORIES = {**PLANTS, "pendulum": pendulum}
 
 
 @pytest.fixture(scope="module")
-def fmus(tmp_path_factory):
-    """Every plant as an FMI 2.0 and 3.0 FMU with both interfaces (CS internal RK4 step = H)."""
-    out = tmp_path_factory.mktemp("import")
-    return {(name, v): export_fmu(f(), out / f"{name}-{v}.fmu", fmi_version=v, interfaces=("cs", "me"),
-                                  step_size=H, internal_step=H)
-            for name, f in PLANT_FACTORIES.items() for v in ("2.0", "3.0")}
+def fmus(exported_fmus):
+    """Every plant as an FMI 2.0 and 3.0 FMU with both interfaces (CS internal RK4 step = H), built once per session."""
+    return exported_fmus.get({(name, v): dict(plant=f(), name=f"{name}-{v}", fmi_version=v, interfaces=("cs", "me"),
+                                              step_size=H, internal_step=H)
+                              for name, f in PLANT_FACTORIES.items() for v in ("2.0", "3.0")})
 
 
 def _inputs(block, t):
@@ -223,6 +222,7 @@ def _two_masses(path, k, c, m1, m2, x10, x20):
     return d
 
 
+@pytest.mark.slow
 def test_coupled_fmus_extrapolation_beats_the_zero_order_hold(tmp_path):
     """Two exported masses and a spring in feedback against the monolithic closed form
     (matrix exponential): at each communication step the linear coupling's error is smaller than
@@ -252,6 +252,7 @@ def test_coupled_fmus_extrapolation_beats_the_zero_order_hold(tmp_path):
         assert errors[(0.05, coupling, "hold")] / errors[(0.025, coupling, "hold")] > 1.8  # first order or better
 
 
+@pytest.mark.slow
 def test_iterated_coupling_rolls_the_fmus_back_to_an_implicit_step(tmp_path):
     """cosim_iterations: every step redone from the FMUs' saved states (fmi2GetFMUstate/SetFMUstate)
     until the outputs at t + h settle. Gauss-Seidel and Jacobi then reach the same fixed point, and
@@ -286,6 +287,7 @@ def _rezip(src, dst, drop=(), replace=None, extra=None):
     return dst
 
 
+@pytest.mark.slow
 def test_errors_name_the_file_and_the_cause(fmus, tmp_path):
     src = fmus[("pendulum", "2.0")]
     with pytest.raises(FmuError, match="no FMU file at"):

@@ -2,7 +2,7 @@
 pendulum defined here: validation, simulation against independent references,
 directional derivatives, FMU state round trips, range errors, a C host, the CLI.
 
-Every FMU is built once per module (in tmp_path) by the `fmus` fixture."""
+Every FMU is built once per session (tests/fmus/conftest.py) and given to the tests by the `fmus` fixture."""
 
 import ctypes
 import datetime as dt
@@ -12,7 +12,6 @@ import subprocess
 import sys
 import zipfile
 from xml.etree import ElementTree
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -30,12 +29,12 @@ from blocks.robots.models import differential_drive, dynamic_robot, unicycle
 from blocks.symbolic import Input, Output, SymbolicParameter, State, SymbolicPlant
 from fmus.export import FMUBuildError, build, export_fmu, fmu_files, identity
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 VERSIONS = ("2.0", "3.0")
 H = 0.01  # communication step = internal RK4 step
 
 
-from example_plants import pendulum  # noqa: E402
+from tests.example_plants import pendulum  # noqa: E402
 
 PLANTS = {"unicycle": unicycle(d=0.1), "differential_drive": differential_drive(),
           "dynamic_robot": dynamic_robot(), "pendulum": pendulum()}
@@ -80,16 +79,13 @@ def _u_of(plant, table):
 
 
 @pytest.fixture(scope="module")
-def fmus(tmp_path_factory):
-    """All FMUs of the module, built in parallel once: {(plant, version): path} plus a CS-only one."""
-    root = tmp_path_factory.mktemp("fmus")
-    jobs = {key: dict(plant=PLANTS[key[0]], path=root / f"{key[0]}-{key[1]}.fmu", fmi_version=key[1])
+def fmus(exported_fmus):
+    """All FMUs of the module (built once per session): {(plant, version): path} plus a CS-only one."""
+    jobs = {key: dict(plant=PLANTS[key[0]], name=f"{key[0]}-{key[1]}", fmi_version=key[1], step_size=H)
             for key in KEYS}
-    jobs[("pendulum-cs-only", "2.0")] = dict(plant=PLANTS["pendulum"], path=root / "pendulum-cs.fmu",
-                                             fmi_version="2.0", interfaces=("cs",))
-    with ThreadPoolExecutor(max_workers=2) as pool:
-        futures = {key: pool.submit(export_fmu, step_size=H, work_dir=root, **job) for key, job in jobs.items()}
-        return {key: future.result() for key, future in futures.items()}
+    jobs[("pendulum-cs-only", "2.0")] = dict(plant=PLANTS["pendulum"], name="pendulum-cs", fmi_version="2.0",
+                                             interfaces=("cs",), step_size=H)
+    return exported_fmus.get(jobs)
 
 
 @pytest.fixture(scope="module")
@@ -555,6 +551,7 @@ def _entries(path):
         return {info.filename: (archive.read(info), info.date_time) for info in archive.infolist()}
 
 
+@pytest.mark.slow
 def test_export_is_deterministic_except_the_time_stamp(fmus, tmp_path):
     again = export_fmu(PLANTS["pendulum"], tmp_path / "again.fmu", fmi_version="3.0", step_size=H,
                        work_dir=tmp_path, timestamp=dt.datetime(2001, 2, 3, 4, 5, 6, tzinfo=dt.timezone.utc))
@@ -572,6 +569,7 @@ def test_export_is_deterministic_except_the_time_stamp(fmus, tmp_path):
     assert read_model_description(str(again)).guid == read_model_description(str(fmus[("pendulum", "3.0")])).guid
 
 
+@pytest.mark.slow
 def test_token_is_a_content_hash_independent_of_hash_seed():
     script = ("import hashlib, datetime as dt; from fmus.export import fmu_files; "
               "f = fmu_files('differential_drive', '2.0', timestamp=dt.datetime(2020, 1, 1)); "
@@ -655,6 +653,7 @@ def _cli(*args, cwd=REPO):
     return subprocess.run([sys.executable, "-m", "fmus", *args], cwd=cwd, env=env, capture_output=True, text=True)
 
 
+@pytest.mark.slow
 def test_cli_lists_and_exports(tmp_path):
     listing = _cli("list")
     assert listing.returncode == 0
@@ -668,6 +667,7 @@ def test_cli_lists_and_exports(tmp_path):
     assert md.fmiVersion == "3.0" and md.modelExchange is None and md.coSimulation is not None
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("args, status, text", [
     # bad arguments: status 2, nothing done
     (("export", "rover"), 2, "unknown plant 'rover'"),
@@ -687,6 +687,7 @@ def test_cli_errors_are_one_line_without_traceback(tmp_path, args, status, text)
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.slow
 def test_cli_build_failure_is_status_1(tmp_path):
     """No compiler (nor cmake) on PATH: the binary cannot be built; one line, status 1, no file."""
     env = {**os.environ, "PYTHONPATH": str(REPO), "PATH": str(tmp_path / "empty")}

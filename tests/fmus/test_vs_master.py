@@ -9,16 +9,14 @@ from blocks import FromArray  # noqa: E402
 from blocks.symbolic import PlantBlock  # noqa: E402
 from blocks.robots.models import differential_drive  # noqa: E402
 from diagrams import Diagram, simulate  # noqa: E402
-from fmus import export_fmu  # noqa: E402
 
 H, T = 1e-2, 2.0
 
 
 @pytest.fixture(scope="module")
-def fmu(tmp_path_factory):
-    path = tmp_path_factory.mktemp("dd") / "dd.fmu"
-    return export_fmu(differential_drive(), path, fmi_version="2.0", interfaces=("cs",),
-                      step_size=H, internal_step=H)
+def fmu(exported_fmus):
+    return exported_fmus.get({"dd": dict(plant=differential_drive(), name="dd", fmi_version="2.0", interfaces=("cs",),
+                                         step_size=H, internal_step=H)})["dd"]
 
 
 def test_co_simulation_fmu_matches_the_master(fmu):

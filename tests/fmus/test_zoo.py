@@ -1,4 +1,4 @@
-"""The FMU zoo (tests/fmu_zoo): small FMUs written by hand in C from the FMI 2.0 and 3.0 standards.
+"""The FMU zoo (tests/fmus/fmu_zoo): small FMUs written by hand in C from the FMI 2.0 and 3.0 standards.
 
 Each one passes FMPy's validation, runs in FMPy's simulate_fmu (Model Exchange with CVode, and
 Co-Simulation) and matches its closed form with tolerances of our own:
@@ -39,7 +39,7 @@ from fmpy.logging import addLoggerProxy
 from fmpy.validation import validate_fmu
 from lxml.etree import XMLSyntaxError
 
-import fmu_zoo
+from tests.fmus import fmu_zoo
 
 KINDS = ("ModelExchange", "CoSimulation")
 VERSIONS = ("2.0", "3.0")
@@ -47,11 +47,6 @@ ME_RTOL = 1e-8  # CVode's relative tolerance in Model Exchange
 OPTIONAL_FMI2 = ("fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize",
                  "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate", "fmi2GetDirectionalDerivative",
                  "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives")
-
-
-@pytest.fixture(scope="module")
-def zoo(tmp_path_factory):
-    return fmu_zoo.build_all(tmp_path_factory.mktemp("fmu_zoo"))
 
 
 # FMPy's logger proxy (fmpy.logging.addLoggerProxy, which formats the variadic FMI 2.0 log calls) keeps one

@@ -1,4 +1,4 @@
-"""FmuBlock on the hand-written zoo FMUs (tests/fmu_zoo): events, types, arrays, derivatives, failures.
+"""FmuBlock on the hand-written zoo FMUs (tests/fmus/fmu_zoo): events, types, arrays, derivatives, failures.
 
 These FMUs do what tool FMUs do and this project's exporter does not, so the importer is checked
 against the standard and closed forms, not against its own exporter.
@@ -11,18 +11,13 @@ import pytest
 
 fmpy = pytest.importorskip("fmpy")
 
-import fmu_zoo  # noqa: E402
+from tests.fmus import fmu_zoo  # noqa: E402
 from blocks import Constant, FromArray, Gain, Sine  # noqa: E402
 from diagrams import Diagram, simulate  # noqa: E402
 from diagrams import SimulationError  # noqa: E402
 from fmus import FmuBlock, FmuError  # noqa: E402
 
 G, E, H0, V_MIN = 9.81, 0.7, 1.0, 0.1
-
-
-@pytest.fixture(scope="module")
-def zoo(tmp_path_factory):
-    return fmu_zoo.build_all(tmp_path_factory.mktemp("zoo"))
 
 
 def ball_height(t, e=E):
