@@ -50,7 +50,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     from blocks.robots.models import PLANTS
 
     from fmus.export import FMUBuildError
-    from fmus.importer import FmuError
 
     if args.command == "list":
         for name in sorted(PLANTS):
@@ -58,6 +57,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     if args.command == "bench":
         from fmus.bench import run
+        from fmus.importer import FmuError
 
         try:
             run()
