@@ -2,7 +2,7 @@
 pendulum defined here: validation, simulation against independent references,
 directional derivatives, FMU state round trips, range errors, a C host, the CLI.
 
-Every FMU is built once per module (in tmp_path) by the `fmus` fixture."""
+Every FMU is built once per session (tests/fmus/conftest.py) and given to the tests by the `fmus` fixture."""
 
 import ctypes
 import datetime as dt
@@ -12,7 +12,6 @@ import subprocess
 import sys
 import zipfile
 from xml.etree import ElementTree
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -28,15 +27,14 @@ from scipy.integrate import solve_ivp
 
 from blocks.robots.models import differential_drive, dynamic_robot, unicycle
 from blocks.symbolic import Input, Output, SymbolicParameter, State, SymbolicPlant
-from fmus import exporter
-from fmus.exporter import FMUBuildError, export_fmu, fmu_files
+from fmus.export import FMUBuildError, build, export_fmu, fmu_files, identity
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 VERSIONS = ("2.0", "3.0")
 H = 0.01  # communication step = internal RK4 step
 
 
-from example_plants import pendulum  # noqa: E402
+from tests.example_plants import pendulum  # noqa: E402
 
 PLANTS = {"unicycle": unicycle(d=0.1), "differential_drive": differential_drive(),
           "dynamic_robot": dynamic_robot(), "pendulum": pendulum()}
@@ -81,16 +79,13 @@ def _u_of(plant, table):
 
 
 @pytest.fixture(scope="module")
-def fmus(tmp_path_factory):
-    """All FMUs of the module, built in parallel once: {(plant, version): path} plus a CS-only one."""
-    root = tmp_path_factory.mktemp("fmus")
-    jobs = {key: dict(plant=PLANTS[key[0]], path=root / f"{key[0]}-{key[1]}.fmu", fmi_version=key[1])
+def fmus(exported_fmus):
+    """All FMUs of the module (built once per session): {(plant, version): path} plus a CS-only one."""
+    jobs = {key: dict(plant=PLANTS[key[0]], name=f"{key[0]}-{key[1]}", fmi_version=key[1], step_size=H)
             for key in KEYS}
-    jobs[("pendulum-cs-only", "2.0")] = dict(plant=PLANTS["pendulum"], path=root / "pendulum-cs.fmu",
-                                             fmi_version="2.0", interfaces=("cs",))
-    with ThreadPoolExecutor(max_workers=2) as pool:
-        futures = {key: pool.submit(export_fmu, step_size=H, work_dir=root, **job) for key, job in jobs.items()}
-        return {key: future.result() for key, future in futures.items()}
+    jobs[("pendulum-cs-only", "2.0")] = dict(plant=PLANTS["pendulum"], name="pendulum-cs", fmi_version="2.0",
+                                             interfaces=("cs",), step_size=H)
+    return exported_fmus.get(jobs)
 
 
 @pytest.fixture(scope="module")
@@ -556,6 +551,7 @@ def _entries(path):
         return {info.filename: (archive.read(info), info.date_time) for info in archive.infolist()}
 
 
+@pytest.mark.slow
 def test_export_is_deterministic_except_the_time_stamp(fmus, tmp_path):
     again = export_fmu(PLANTS["pendulum"], tmp_path / "again.fmu", fmi_version="3.0", step_size=H,
                        work_dir=tmp_path, timestamp=dt.datetime(2001, 2, 3, 4, 5, 6, tzinfo=dt.timezone.utc))
@@ -573,8 +569,9 @@ def test_export_is_deterministic_except_the_time_stamp(fmus, tmp_path):
     assert read_model_description(str(again)).guid == read_model_description(str(fmus[("pendulum", "3.0")])).guid
 
 
+@pytest.mark.slow
 def test_token_is_a_content_hash_independent_of_hash_seed():
-    script = ("import hashlib, datetime as dt; from fmus.exporter import fmu_files; "
+    script = ("import hashlib, datetime as dt; from fmus.export import fmu_files; "
               "f = fmu_files('differential_drive', '2.0', timestamp=dt.datetime(2020, 1, 1)); "
               "print(hashlib.sha256(b''.join(k.encode() + f[k] for k in sorted(f))).hexdigest())")
     digests = set()
@@ -589,10 +586,10 @@ def test_token_is_a_content_hash_independent_of_hash_seed():
     assert guid != read_model_description(_zip_bytes(other)).guid  # another default value, another token
     # the token is the hash of the files with the token (and the time stamp) taken out
     stamp = b'generationDateAndTime="2020-01-01T00:00:00Z"'
-    hollow = {k: v.replace(guid.encode(), exporter._TOKEN_PLACEHOLDER.encode()) for k, v in files.items()}
+    hollow = {k: v.replace(guid.encode(), identity.TOKEN_PLACEHOLDER.encode()) for k, v in files.items()}
     hollow["modelDescription.xml"] = hollow["modelDescription.xml"].replace(
         stamp, b'generationDateAndTime="1970-01-01T00:00:00Z"')
-    assert exporter._token(hollow) == guid
+    assert identity.content_token(hollow) == guid
     assert guid.encode() in files["sources/model.h"]  # the binary checks the GUID it was built with
 
 
@@ -638,13 +635,13 @@ def test_bad_input_gives_clear_value_errors(tmp_path):
 
 
 def test_missing_build_tools_give_install_hints(monkeypatch, tmp_path):
-    monkeypatch.setattr(exporter.shutil, "which", lambda name: None)
+    monkeypatch.setattr(build.shutil, "which", lambda name: None)
     monkeypatch.setitem(sys.modules, "cmake", None)
     with pytest.raises(FMUBuildError, match=r"no 'cmake' program on PATH.*pip install cmake"):
         export_fmu("unicycle", tmp_path / "u.fmu")
     monkeypatch.delitem(sys.modules, "cmake")
     monkeypatch.delenv("CC", raising=False)
-    monkeypatch.setattr(exporter, "_find_cmake", lambda: "cmake")
+    monkeypatch.setattr(build, "_find_cmake", lambda: "cmake")
     with pytest.raises(FMUBuildError, match=r"no C compiler found.*apt-get install gcc"):
         export_fmu("unicycle", tmp_path / "u.fmu")
     assert not (tmp_path / "u.fmu").exists()
@@ -656,6 +653,7 @@ def _cli(*args, cwd=REPO):
     return subprocess.run([sys.executable, "-m", "fmus", *args], cwd=cwd, env=env, capture_output=True, text=True)
 
 
+@pytest.mark.slow
 def test_cli_lists_and_exports(tmp_path):
     listing = _cli("list")
     assert listing.returncode == 0
@@ -669,19 +667,34 @@ def test_cli_lists_and_exports(tmp_path):
     assert md.fmiVersion == "3.0" and md.modelExchange is None and md.coSimulation is not None
 
 
-@pytest.mark.parametrize("args, text", [
-    (("export", "rover"), "unknown plant 'rover'"),
-    (("export", "unicycle", "--fmi", "4.0", "--source-only"), "unsupported FMI version '4.0'"),
-    (("export", "unicycle", "--interfaces", "cs,xx", "--source-only"), "unknown FMU interface 'xx'"),
-    (("export", "unicycle", "--out", "/nonexistent-dir/u.fmu", "--source-only"), "does not exist"),
-    (("export",), "usage:the following arguments are required: NAME"),
-    (("frobnicate",), "usage:invalid choice: 'frobnicate'"),
+@pytest.mark.slow
+@pytest.mark.parametrize("args, status, text", [
+    # bad arguments: status 2, nothing done
+    (("export", "rover"), 2, "unknown plant 'rover'"),
+    (("export", "unicycle", "--fmi", "4.0", "--source-only"), 2, "unsupported FMI version '4.0'"),
+    (("export", "unicycle", "--interfaces", "cs,xx", "--source-only"), 2, "unknown FMU interface 'xx'"),
+    (("export",), 2, "the following arguments are required: NAME"),
+    (("frobnicate",), 2, "invalid choice: 'frobnicate'"),
+    # the export failed: status 1
+    (("export", "unicycle", "--out", "/nonexistent-dir/u.fmu", "--source-only"), 1, "does not exist"),
 ])
-def test_cli_errors_are_one_line_without_traceback(tmp_path, args, text):
+def test_cli_errors_are_one_line_without_traceback(tmp_path, args, status, text):
     run = _cli(*args, cwd=tmp_path)
-    assert run.returncode == (2 if text.startswith("usage:") else 1)
-    text = text.removeprefix("usage:")
+    assert run.returncode == status
     lines = run.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: ") and text in lines[0]
     assert "Traceback" not in run.stderr and run.stdout == ""
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.slow
+def test_cli_build_failure_is_status_1(tmp_path):
+    """No compiler (nor cmake) on PATH: the binary cannot be built; one line, status 1, no file."""
+    env = {**os.environ, "PYTHONPATH": str(REPO), "PATH": str(tmp_path / "empty")}
+    env.pop("CC", None)
+    run = subprocess.run([sys.executable, "-m", "fmus", "export", "unicycle"], cwd=tmp_path, env=env,
+                         capture_output=True, text=True)
+    assert run.returncode == 1, run.stderr
+    lines = run.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: cannot build the FMU binary: ") and run.stdout == ""
     assert list(tmp_path.iterdir()) == []

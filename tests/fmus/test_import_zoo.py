@@ -1,4 +1,4 @@
-"""FmuBlock on the hand-written zoo FMUs (tests/fmu_zoo): events, types, arrays, derivatives, failures.
+"""FmuBlock on the hand-written zoo FMUs (tests/fmus/fmu_zoo): events, types, arrays, derivatives, failures.
 
 These FMUs do what tool FMUs do and this project's exporter does not, so the importer is checked
 against the standard and closed forms, not against its own exporter.
@@ -11,18 +11,13 @@ import pytest
 
 fmpy = pytest.importorskip("fmpy")
 
-import fmu_zoo  # noqa: E402
+from tests.fmus import fmu_zoo  # noqa: E402
 from blocks import Constant, FromArray, Gain, Sine  # noqa: E402
 from diagrams import Diagram, simulate  # noqa: E402
 from diagrams import SimulationError  # noqa: E402
 from fmus import FmuBlock, FmuError  # noqa: E402
 
 G, E, H0, V_MIN = 9.81, 0.7, 1.0, 0.1
-
-
-@pytest.fixture(scope="module")
-def zoo(tmp_path_factory):
-    return fmu_zoo.build_all(tmp_path_factory.mktemp("zoo"))
 
 
 def ball_height(t, e=E):
@@ -212,7 +207,7 @@ def test_a_binary_without_the_optional_functions_still_loads_and_runs(zoo):
         with pytest.raises(FmuError, match="cannot get and set its state"):
             blk.get_state()
         with pytest.raises(FmuError, match="does not export the FMI function fmi2GetFMUstate"):
-            blk._call("fmi2GetFMUstate", blk.c, None)
+            blk._fmi.get_fmu_state()  # past the can_roll_back check: the binding names the function
     finally:
         blk.stop()
 
