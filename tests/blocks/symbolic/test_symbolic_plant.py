@@ -13,7 +13,7 @@ from blocks.symbolic import Constraint, Input, Output, SymbolicParameter, State,
 RNG = np.random.default_rng(7)
 
 
-from example_plants import pendulum  # noqa: E402
+from tests.example_plants import pendulum  # noqa: E402
 
 
 def _point(plant):
