@@ -9,6 +9,8 @@ from pathlib import Path
 
 import pytest
 
+from diagrams.graph import sccs
+
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("blocks", "diagrams", "fmus")
 
@@ -45,37 +47,6 @@ def _imports(name: str, path: Path, modules, top_level_only: bool) -> set[str]:
     return {m for m in out if m in modules and m != name}
 
 
-def _cycles(graph: dict[str, set[str]]) -> list[list[str]]:
-    index, low, stack, on, found, counter = {}, {}, [], set(), [], [0]
-
-    def strong(v):
-        index[v] = low[v] = counter[0]
-        counter[0] += 1
-        stack.append(v)
-        on.add(v)
-        for w in graph.get(v, ()):
-            if w not in index:
-                strong(w)
-                low[v] = min(low[v], low[w])
-            elif w in on:
-                low[v] = min(low[v], index[w])
-        if low[v] == index[v]:
-            comp = []
-            while True:
-                w = stack.pop()
-                on.discard(w)
-                comp.append(w)
-                if w == v:
-                    break
-            if len(comp) > 1:
-                found.append(sorted(comp))
-
-    for v in sorted(graph):
-        if v not in index:
-            strong(v)
-    return found
-
-
 def _parent_packages(name: str) -> set[str]:
     parts = name.split(".")
     return {".".join(parts[:i]) for i in range(1, len(parts))}
@@ -86,7 +57,7 @@ def test_no_import_circles_between_modules():
     # A package's __init__ importing its own submodules is how a package exposes them, not a circle.
     graph = {m: {t for t in _imports(m, p, modules, top_level_only=False) if t not in _parent_packages(m)}
              for m, p in modules.items()}
-    assert _cycles(graph) == []
+    assert [sorted(c) for c in sccs(sorted(graph), graph) if len(c) > 1] == []
 
 
 @pytest.mark.parametrize("lower, upper", [("blocks", "diagrams"), ("blocks", "fmus")])
