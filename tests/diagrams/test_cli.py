@@ -93,3 +93,12 @@ def test_bench_ways_agree_on_a_short_run():
 def test_module_entry_point_runs():
     out = subprocess.run([sys.executable, "-m", "diagrams", "list"], capture_output=True, text=True, check=True)
     assert "examples.pid_msd" in out.stdout
+
+
+def test_cli_run_that_fails_exits_1_and_a_bad_value_exits_2(capsys, tmp_path):
+    argv = ["run", "examples.pid_msd", "--out", str(tmp_path / "r"), "--no-figures", "--set", "t_end=1"]
+    assert main([*argv, "--set", "mass=-1e-9"]) == 1  # a plant that diverges: the run fails
+    assert "non-finite value in signal 'plant.y'" in capsys.readouterr().err
+    assert main(["run", "thesis.ch2.comparison", "--out", str(tmp_path / "c"), "--no-figures",
+                 "--set", "t_end=0.01", "--set", "d=-0.1"]) == 2  # a parameter out of its range
+    assert "FormationError: parameter d = -0.1 must be > 0.0 m" in capsys.readouterr().err
