@@ -23,7 +23,7 @@ class PlantBlock(Block):
     parameter defaults (validated against the plant's ranges).
     """
 
-    splits_outputs = True  # u = None gives the input-free outputs (diagrams.compile evaluates them ahead)
+    splits_outputs = True  # u = None gives the input-free outputs (diagrams.engine.compile evaluates them ahead)
 
     def __init__(self, plant, x0=None, **params):
         try:

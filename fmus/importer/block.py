@@ -65,7 +65,7 @@ class FmuBlock(Block):
         vector port ``q``; by default every variable is its own port, named verbatim.
     """
 
-    splits_outputs = True  # outputs that depend on no input are evaluated ahead (diagrams.compile)
+    splits_outputs = True  # outputs that depend on no input are evaluated ahead (diagrams.engine.compile)
     accepts_input_slopes = True  # do_step takes slopes (blocks.core's co-simulation protocol)
 
     def __init__(self, path, interface: str = "auto", parameters: dict | None = None,
@@ -211,7 +211,7 @@ class FmuBlock(Block):
         self.t = t0
         self._in = self._groups(self.in_ports, True)
         self._out = self._groups(self.out_ports, False)
-        # model exchange: discrete inputs may only be set in event mode (diagrams.events makes one)
+        # model exchange: discrete inputs may only be set in event mode (diagrams.engine.events makes one)
         self._in_continuous = [g for g in self._in if self.interface == "cs" or g.continuous]
         self._in_discrete = [g for g in self._in if g not in self._in_continuous]
         self.discrete_inputs = bool(self._in_discrete)
