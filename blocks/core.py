@@ -48,20 +48,10 @@ from typing import Any, Iterable, Sequence
 
 import numpy as np
 
+from .contract import checked_outputs, checked_vector
+from .errors import BlockError, ParameterError, TerminateSimulation
+
 __all__ = ["Port", "Parameter", "Block", "BlockError", "ParameterError", "TerminateSimulation"]
-
-
-class BlockError(ValueError):
-    """A block was built or used wrongly (the message names the block)."""
-
-
-class ParameterError(BlockError):
-    """A parameter value is outside what the block accepts."""
-
-
-class TerminateSimulation(Exception):
-    """Raised by a block to end the run normally where it is (an FMU's terminateSimulation):
-    the master returns the result up to that time, with the message in ``result.terminated``."""
 
 
 @dataclass(frozen=True)
@@ -362,19 +352,18 @@ class Block:
     def evaluate(self, t: float = 0.0, x=None, **u) -> dict[str, np.ndarray]:
         """Outputs by port name, for inputs given by port name (no diagram needed)."""
         xs = self._state(x, self.n_states or self.n_dstates)
-        ys = self.compute_outputs(t, xs, self._inputs_tuple(u) if self.feedthrough else None)
-        if len(ys) != len(self.outputs):
-            raise BlockError(f"{self.describe()}: compute_outputs() returned {len(ys)} values "
-                             f"for {len(self.outputs)} output ports")
+        ys = checked_outputs(self, self.compute_outputs(t, xs, self._inputs_tuple(u) if self.feedthrough else None))
         return {p.name: np.asarray(y, dtype=float).reshape(p.size) for p, y in zip(self.outputs, ys)}
 
     def eval_derivatives(self, t: float = 0.0, x=None, **u) -> np.ndarray:
         """dx/dt for inputs given by port name."""
-        return np.asarray(self.derivatives(t, self._state(x, self.n_states), self._inputs_tuple(u)), float)
+        dx = self.derivatives(t, self._state(x, self.n_states), self._inputs_tuple(u))
+        return checked_vector(self, "derivatives", dx, self.n_states, "continuous states")
 
     def eval_update(self, t: float = 0.0, xd=None, **u) -> np.ndarray:
         """Next discrete state for inputs given by port name."""
-        return np.asarray(self.update(t, self._state(xd, self.n_dstates), self._inputs_tuple(u)), float)
+        xn = self.update(t, self._state(xd, self.n_dstates), self._inputs_tuple(u))
+        return checked_vector(self, "update", xn, self.n_dstates, "discrete states")
 
     def __repr__(self):
         ins = ", ".join(f"{p.name}[{p.size}]" for p in self.inputs)
