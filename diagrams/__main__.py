@@ -56,7 +56,7 @@ def main(argv=None) -> int:
     try:
         if args.cmd == "list":
             for name in scenarios.names():
-                print(f"{name:32s} {scenarios.get(name).description}")
+                print(f"{name:32s} {scenarios.describe(name)}")
         elif args.cmd == "run":
             out = scenarios.run_scenario(args.name, scenarios.parse_overrides(args.set), args.out,
                                          figures=not args.no_figures,

@@ -1,7 +1,8 @@
 """The scenario registry: a named, parametrised set of diagrams with its metrics and figures.
 
-It imports nothing of the scenarios themselves: the package (``diagrams.scenarios``) imports
-the registering modules (``examples``, ``thesis``) after it.
+It imports nothing of the scenarios themselves: the shipped ones are listed in :mod:`.index`
+(name, module, one line) and their module is imported when one is first asked for;
+:func:`register` adds a user's own.
 
 A scenario's parameters live in one dictionary (``Scenario.defaults``) that a
 user reads and overrides from Python (``run_scenario(name, overrides)``) or
@@ -14,12 +15,13 @@ from __future__ import annotations
 import ast
 import json
 from dataclasses import dataclass, field
+from importlib import import_module
 from pathlib import Path
 from typing import Callable
 
-from ..engine import simulate
+from .index import INDEX
 
-__all__ = ["Scenario", "register", "get", "names", "run_scenario", "parse_overrides", "ScenarioError", "jsonable"]
+__all__ = ["Scenario", "register", "get", "names", "describe", "run_scenario", "parse_overrides", "ScenarioError", "jsonable"]
 
 
 class ScenarioError(ValueError):
@@ -62,12 +64,20 @@ def register(scenario: Scenario) -> Scenario:
 
 
 def names() -> list[str]:
-    return sorted(_REGISTRY)
+    """Every scenario's name: the shipped ones (none imported) and those registered since."""
+    return sorted(set(INDEX) | set(_REGISTRY))
+
+
+def describe(name: str) -> str:
+    """A scenario's one line, without importing it where it is a shipped one."""
+    return INDEX[name][1] if name in INDEX and name not in _REGISTRY else get(name).description
 
 
 def get(name: str) -> Scenario:
+    if name not in _REGISTRY and name in INDEX:
+        import_module(INDEX[name][0])
     if name not in _REGISTRY:
-        raise ScenarioError(f"unknown scenario {name!r}; registered: {', '.join(sorted(_REGISTRY))}")
+        raise ScenarioError(f"unknown scenario {name!r}; registered: {', '.join(names())}")
     return _REGISTRY[name]
 
 
@@ -93,6 +103,8 @@ def run_scenario(name: str, overrides: dict | None = None, out_dir=None, figures
     Files: ``result.csv`` (or ``result_<variant>.csv`` for several variants),
     ``metrics.json``, and the scenario's PNG figures.
     """
+    from ..engine import simulate
+
     sc = get(name)
     params = sc.params(overrides)
     variants = sc.build(params)

@@ -1,11 +1,2 @@
-"""The thesis' simulations, one module per chapter (``ch2``, ``ch3``, ``ch4``).
-
-Importing this package imports every module in it, which registers their scenarios.
-"""
-
-import importlib
-import pkgutil
-
-for _mod in pkgutil.iter_modules(__path__):
-    if not _mod.name.startswith("_"):
-        importlib.import_module(f"{__name__}.{_mod.name}")
+"""The thesis' simulations, one module per chapter (``ch2``, ``ch3``, ``ch4``); each registers its
+scenarios when imported (:mod:`diagrams.scenarios.index` lists them)."""
