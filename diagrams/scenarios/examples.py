@@ -10,6 +10,7 @@ from blocks import StateSpace, Step, Sum, TransferFunction
 from .. import metrics as m
 from ..graph import Diagram
 from ..plots import plot_signals
+from .parameters import Param
 from .registry import Scenario, register
 
 __all__ = ["pid_mass_spring_damper"]
@@ -59,7 +60,15 @@ def _figures(p, results, out):
 register(Scenario(
     name="examples.pid_msd",
     description="PID position control of a mass-spring-damper (unit step)",
-    defaults=dict(mass=1.0, damping=0.5, stiffness=2.0, kp=20.0, ki=10.0, kd=4.0, tau=0.05,
-                  setpoint=1.0, t_step=0.0, t_end=10.0, dt=1e-3),
+    defaults=dict(mass=Param(1.0, "kg", 0.0, low_open=True, doc="mass m"),
+                  damping=Param(0.5, "N.s/m", 0.0, doc="damping c"),
+                  stiffness=Param(2.0, "N/m", 0.0, doc="stiffness k"),
+                  kp=Param(20.0, "N/m", 0.0, doc="proportional gain Kp"),
+                  ki=Param(10.0, "N/(m.s)", 0.0, doc="integral gain Ki"),
+                  kd=Param(4.0, "N.s/m", 0.0, doc="derivative gain Kd"),
+                  tau=Param(0.05, "s", 0.0, low_open=True, doc="derivative filter time constant"),
+                  setpoint=Param(1.0, "m", doc="step height"), t_step=Param(0.0, "s", 0.0, doc="step time"),
+                  t_end=Param(10.0, "s", 0.0, low_open=True, doc="end time"),
+                  dt=Param(1e-3, "s", 0.0, low_open=True, doc="master step")),
     build=_build, metrics=_metrics, figures=_figures,
 ))

@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Callable
 
 from .index import INDEX
+from .parameters import Param, ParameterValueError
 
 __all__ = ["Scenario", "register", "get", "names", "describe", "run_scenario", "parse_overrides", "ScenarioError", "jsonable"]
 
@@ -30,9 +31,13 @@ class ScenarioError(ValueError):
 
 @dataclass
 class Scenario:
-    """``build(params) -> {variant: Diagram}``; ``metrics(params, results) -> dict``;
-    ``figures(params, results, out_dir) -> [paths]``. ``thesis`` holds the
-    thesis' own numbers in the shape of ``metrics``' ``variants``, if any."""
+    """``build(params) -> {variant: (Diagram, simulate keywords)}``; ``metrics(params, results) -> dict``;
+    ``figures(params, results, out_dir) -> [paths]``. ``thesis`` holds the thesis' own numbers in the
+    shape of ``metrics``' ``variants``, if any.
+
+    ``defaults`` maps each parameter to its default or to a :class:`~.parameters.Param` (default,
+    unit, range, one line); every value given for a parameter is checked against it (its kind is
+    the default's)."""
 
     name: str
     description: str
@@ -43,13 +48,20 @@ class Scenario:
     thesis: dict = field(default_factory=dict)
     readings: dict = field(default_factory=dict)
 
+    def __post_init__(self):
+        self.specs = {k: v if isinstance(v, Param) else Param(v) for k, v in self.defaults.items()}
+        self.defaults = {k: spec.default for k, spec in self.specs.items()}
+
     def params(self, overrides: dict | None = None) -> dict:
         p = dict(self.defaults)
         for k, v in (overrides or {}).items():
             if k not in p:
                 raise ScenarioError(f"scenario {self.name!r} has no parameter {k!r}; "
                                     f"parameters: {', '.join(sorted(p))}")
-            p[k] = v
+            try:
+                p[k] = self.specs[k].check(self.name, k, v)
+            except ParameterValueError as e:
+                raise ScenarioError(str(e)) from None
         return p
 
 
@@ -81,6 +93,9 @@ def get(name: str) -> Scenario:
     return _REGISTRY[name]
 
 
+_NON_FINITE = ("nan", "inf", "+inf", "-inf", "infinity", "-infinity")
+
+
 def parse_overrides(items) -> dict:
     """``["k=2", "mode='fast'", "gains=[1, 2]"]`` -> dict (Python literals; bare words are strings)."""
     out = {}
@@ -92,6 +107,8 @@ def parse_overrides(items) -> dict:
             value = ast.literal_eval(text.strip())
         except (ValueError, SyntaxError):
             value = text.strip()
+            if value.lower() in _NON_FINITE:  # typed as numbers, refused as such by the parameter's check
+                value = float(value)
         out[key.strip()] = value
     return out
 

@@ -142,6 +142,9 @@ def _validate(target, grid: dict, seeds, overrides: dict) -> None:
         if seeds and "seed" not in sc.defaults:
             raise SweepError(f"scenario {target!r} has no 'seed' parameter, so --seeds does not apply")
         sc.params({**overrides, **{k: v[0] for k, v in grid.items()}})
+        for k, values in grid.items():  # every swept value is checked before any run
+            for v in values[1:]:
+                sc.params({**overrides, k: v})
     elif not callable(target):
         raise SweepError(f"target {target!r} is neither a scenario name nor a function")
 

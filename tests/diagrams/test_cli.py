@@ -1,6 +1,7 @@
 """The command line and the scenario registry, end to end on the example scenario."""
 
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -97,8 +98,34 @@ def test_module_entry_point_runs():
 
 def test_cli_run_that_fails_exits_1_and_a_bad_value_exits_2(capsys, tmp_path):
     argv = ["run", "examples.pid_msd", "--out", str(tmp_path / "r"), "--no-figures", "--set", "t_end=1"]
-    assert main([*argv, "--set", "mass=-1e-9"]) == 1  # a plant that diverges: the run fails
+    assert main([*argv, "--set", "tau=1e-7"]) == 1  # a filter far faster than dt: RK4 diverges, the run fails
     assert "non-finite value in signal 'plant.y'" in capsys.readouterr().err
     assert main(["run", "thesis.ch2.comparison", "--out", str(tmp_path / "c"), "--no-figures",
                  "--set", "t_end=0.01", "--set", "d=-0.1"]) == 2  # a parameter out of its range
-    assert "FormationError: parameter d = -0.1 must be > 0.0 m" in capsys.readouterr().err
+    assert "scenario 'thesis.ch2.comparison': parameter d = -0.1 must be a finite number > 0 m" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("setting, message", [
+    ("kp=abc", "parameter kp = 'abc' must be a finite number >= 0 N/m"),
+    ("mass=nan", "parameter mass = nan must be a finite number > 0 kg"),
+    ("mass=-1", "parameter mass = -1 must be a finite number > 0 kg"),
+    ("t_end=[1, 2]", "parameter t_end = [1, 2] must be a finite number > 0 s"),
+])
+def test_cli_set_is_checked_against_the_declared_parameter(setting, message, capsys, tmp_path):
+    assert main(["run", "examples.pid_msd", "--out", str(tmp_path / "X"), "--set", setting]) == 2
+    assert message in capsys.readouterr().err
+    assert not (tmp_path / "X").exists()
+
+
+@pytest.mark.parametrize("name, setting, message", [
+    ("thesis.ch2.comparison", "disturbance=wind", "must be a word (one of torque, acceleration)"),
+    ("thesis.ch2.comparison", "K=[1.0]", "parameter K = [1.0] must be a list of 2 finite numbers each >= 0"),
+    ("thesis.ch3.hexagon", "robot=car", "must be a word (one of dynamic, double_integrator)"),
+    ("thesis.ch3.hexagon", "discrete=1", "parameter discrete = 1 must be True or False"),
+    ("thesis.ch4.comparison", "Ts=0", "parameter Ts = 0 must be a finite number > 0 s"),
+    ("thesis.ch2.comparison", "seed=1.5", "parameter seed = 1.5 must be None or a whole number"),
+])
+def test_thesis_parameters_are_checked_by_their_kind_and_range(name, setting, message):
+    from diagrams.scenarios import ScenarioError, get, parse_overrides
+    with pytest.raises(ScenarioError, match=re.escape(message)):
+        get(name).params(parse_overrides([setting]))

@@ -54,6 +54,7 @@ from blocks.units import ACCELERATION
 from ... import metrics as m
 from ...graph import Diagram
 from ...plots import draw_robot, figure, plot_signals, save
+from ..parameters import Param
 from ..registry import Scenario, register
 
 __all__ = ["follower_subsystem", "build_comparison", "build_triangle", "plant_mass_inertia", "TABLE_2_2",
@@ -89,13 +90,29 @@ READINGS = {
     "t_end": "20 s (not given)",
 }
 
-_COMMON = dict(k1=10.0, k2=2.0, k3=5.0, d=0.1, d_leader=0.0, lam=5e-2,
-               m=4.0, I=3.7, R=0.15, r=0.03,
-               K=[10.0, 2.0], boundary_layer=[1.0, 1.0],
-               fuzzy_s_max=[0.1, 0.1], fuzzy_peak=[10.0, 2.0],
-               follower_U0=[0.0, 0.0], disturbance="torque",
-               tau_d_amplitude=0.1, tau_d_omega=2.0, delta_H_scale=1.0,
-               s_fast=1000.0, t_end=20.0, dt=1e-3, log_interval=1e-2)
+_COMMON = dict(k1=Param(10.0, "1/s", 0.0, doc="backstepping gain k1 (2.13)"),
+               k2=Param(2.0, "1/m", 0.0, doc="backstepping gain k2 (2.13)"),
+               k3=Param(5.0, "1/s", 0.0, doc="backstepping gain k3 (2.13)"),
+               d=Param(0.1, "m", 0.0, low_open=True, doc="look-ahead distance d of the followers (2.1)"),
+               d_leader=Param(0.0, "m", 0.0, doc="look-ahead distance of the leader"),
+               lam=Param(5e-2, None, 0.0, doc="integral gain lambda of the sliding surface (2.20)"),
+               m=Param(4.0, "kg", 0.0, low_open=True, doc="robot mass (2.5)"),
+               I=Param(3.7, "kg.m2", 0.0, low_open=True, doc="robot inertia (2.5)"),
+               R=Param(0.15, "m", 0.0, low_open=True, doc="half of the robot width (2.5)"),
+               r=Param(0.03, "m", 0.0, low_open=True, doc="wheel radius (2.5)"),
+               K=Param([10.0, 2.0], None, 0.0, doc="switching gains K (2.27)"),
+               boundary_layer=Param([1.0, 1.0], None, 0.0, low_open=True, doc="ISMC boundary layer phi"),
+               fuzzy_s_max=Param([0.1, 0.1], None, 0.0, low_open=True, doc="fuzzy input range s_max (Table 2.1)"),
+               fuzzy_peak=Param([10.0, 2.0], None, 0.0, doc="fuzzy output peak gain (Table 2.1)"),
+               follower_U0=Param([0.0, 0.0], "[m/s, rad/s]", doc="followers' initial velocities"),
+               disturbance=Param("torque", choices=("torque", "acceleration"), doc="how tau_d enters (2.4) or (2.30)"),
+               tau_d_amplitude=Param(0.1, "N.m", 0.0, doc="disturbance amplitude (2.40)"),
+               tau_d_omega=Param(2.0, "rad/s", doc="disturbance frequency (2.40)"),
+               delta_H_scale=Param(1.0, None, 0.0, doc="scale of Delta_H (2.41)"),
+               s_fast=Param(1000.0, "1/s", 0.0, low_open=True, doc="fastest pole of the SOE fractional integral"),
+               t_end=Param(20.0, "s", 0.0, low_open=True, doc="end time"),
+               dt=Param(1e-3, "s", 0.0, low_open=True, doc="master step (RK4)"),
+               log_interval=Param(1e-2, "s", 0.0, low_open=True, doc="logging interval"))
 
 
 def plant_mass_inertia(p: dict) -> tuple:

@@ -23,6 +23,7 @@ from blocks.thesis.ch3.topology import CommunicationGraph, figure_3_1, random_sp
 from ... import metrics as m
 from ...graph import Diagram
 from ...plots import figure, save
+from ..parameters import Param
 from ..registry import Scenario, register
 
 __all__ = ["formation_diagram", "hexagon_offsets", "hexagon_diagram", "table_indices", "INDEX_NAMES",
@@ -212,10 +213,24 @@ def _figures_formation(p, results, out, f):
     return paths
 
 
-_COMMON = dict(robot="dynamic", uncertainty=0.025, seed=2026, sample_time=1e-3, t_end=15.0, dt=1e-3,
-               discrete=True, variants="SOCA,DSMC,ADFOFTSMC", kp=1.0, kv=2.0, lam=1.0, k=1.0,
-               alpha1=0.5, alpha2=1.0, beta1=7, beta2=9, alpha=0.78, gamma=10.0, boundary_layer=0.0,
-               switching="inverse", coupling="identity")
+_COMMON = dict(robot=Param("dynamic", choices=("dynamic", "double_integrator"), doc="robot model (3.2) or (3.9)"),
+               uncertainty=Param(0.025, None, 0.0, doc="bound of the uniform uncertainty Delta (3.2) (N, N, N.m)"),
+               seed=Param(2026, doc="seed of the uncertainty (and of a random tree)"),
+               sample_time=Param(1e-3, "s", 0.0, low_open=True, doc="controller sample time"),
+               t_end=Param(15.0, "s", 0.0, low_open=True, doc="end time"),
+               dt=Param(1e-3, "s", 0.0, low_open=True, doc="master step (RK4)"),
+               discrete=Param(True, doc="controller sampled (True) or continuous"),
+               variants=Param("SOCA,DSMC,ADFOFTSMC", doc="laws to run, comma separated"),
+               kp=Param(1.0, "1/s2", 0.0, doc="SOCA position gain"), kv=Param(2.0, "1/s", 0.0, doc="SOCA velocity gain"),
+               lam=Param(1.0, "1/s", 0.0, doc="DSMC surface gain"), k=Param(1.0, "m/s2", 0.0, doc="DSMC switching gain"),
+               alpha1=Param(0.5, None, 0.0, low_open=True, doc="ADFOFTSMC alpha1 (3.18)"),
+               alpha2=Param(1.0, None, 0.0, low_open=True, doc="ADFOFTSMC alpha2 (3.18)"),
+               beta1=Param(7, None, 1, doc="ADFOFTSMC beta1, odd (3.16)"), beta2=Param(9, None, 1, doc="ADFOFTSMC beta2, odd (3.16)"),
+               alpha=Param(0.78, None, 0.0, high=1.0, low_open=True, doc="fractional order (3.18)"),
+               gamma=Param(10.0, None, 0.0, low_open=True, doc="adaptation gain (3.24)"),
+               boundary_layer=Param(0.0, None, 0.0, doc="boundary layer of the switching term (0: sign)"),
+               switching=Param("inverse", choices=("inverse", "thesis"), doc="reading of (3.25)"),
+               coupling=Param("identity", choices=("identity", "inverse", "thesis"), doc="reading of (3.24)"))
 
 register(Scenario(
     name="thesis.ch3.hexagon",

@@ -39,6 +39,7 @@ from blocks.robots.trajectories import Circle, FigureEight
 from ... import metrics as m
 from ...graph import Diagram
 from ...plots import draw_robot, figure, save
+from ..parameters import Param
 from ..registry import Scenario, register
 
 __all__ = ["formation_diagram", "error_series", "variant_metrics", "TABLE_4_1"]
@@ -56,15 +57,15 @@ TABLE_4_1 = {
 _GAINS = {k: THESIS_GAINS[k] for k in ("C", "q_s", "eps", "Np", "Nc", "Q", "R")}
 
 _COMMON = dict(
-    Ts=DEFAULT_TS,            # sample time of the controller [s] (not in the thesis)
-    dt=1e-3,                  # master step of the continuous plant [s] (must divide Ts)
-    log_interval=0.01,        # logging / metric resolution [s] (must divide Ts)
-    disturbance_amplitude=0.01,  # (4.28)
-    disturbance_frequency=1.0,   # (4.28) [rad/s]
-    u_max=THESIS_GAINS["u_max"],  # (4.27) (u_min = -u_max)
-    relinearise=True,         # A(k) rebuilt at each sample's (v_d, w_d)
-    discretisation="euler",   # (4.13) as printed; "zoh" the alternative
-    equivalent="hold",        # reading of (4.23); "deadbeat" the alternative
+    Ts=Param(DEFAULT_TS, "s", 0.0, low_open=True, doc="controller sample time (not in the thesis)"),
+    dt=Param(1e-3, "s", 0.0, low_open=True, doc="master step of the continuous plant (must divide Ts)"),
+    log_interval=Param(0.01, "s", 0.0, low_open=True, doc="logging / metric resolution (must divide Ts)"),
+    disturbance_amplitude=Param(0.01, None, 0.0, doc="amplitude of (4.28) (m/s and rad/s)"),
+    disturbance_frequency=Param(1.0, "rad/s", doc="frequency of (4.28)"),
+    u_max=Param(THESIS_GAINS["u_max"], "[m/s, rad/s]", 0.0, low_open=True, doc="limits (4.27), u_min = -u_max"),
+    relinearise=Param(True, doc="A(k) rebuilt at each sample's (v_d, w_d)"),
+    discretisation=Param("euler", choices=("euler", "zoh"), doc="(4.13) as printed, or the exact ZOH"),
+    equivalent=Param("hold", choices=("hold", "deadbeat"), doc="reading of (4.23)"),
     **_GAINS,
 )
 

@@ -150,25 +150,25 @@ def test_ch2_seeds_draw_mass_and_inertia_and_nominal_without_seed():
 
 
 def test_cli_sweep_of_ch2_records_failed_runs_and_resumes(tmp_path, capsys):
-    argv = ["sweep", "thesis.ch2.comparison", "--out", str(tmp_path / "s"), "--grid", "m=-1.0,4.0",
+    argv = ["sweep", "thesis.ch2.comparison", "--out", str(tmp_path / "s"), "--grid", "I=0.01,3.7",
             "--seeds", "2", "--set", "t_end=0.5", "--set", "variants=['ISM']", "--workers", "2", "--save-results"]
     assert main(argv) == 0
     cap = capsys.readouterr()
     assert "4 runs executed, 0 already done, 2 failed" in cap.out and "4/4" in cap.err  # the progress bar
     folder = tmp_path / "s"
-    bad = json.loads((folder / "runs" / "m=-1.0,seed=1.json").read_text())
-    assert bad["params"] == {"m": -1.0, "seed": 1} and bad["error"].startswith("BlockError: ")
-    assert "RobotParameters.m must be finite and > 0, got -1.0" in bad["error"] and "metrics" not in bad
+    bad = json.loads((folder / "runs" / "I=0.01,seed=1.json").read_text())
+    assert bad["params"] == {"I": 0.01, "seed": 1} and bad["error"].startswith("BlockError: ")
+    assert "nominal_H: RobotParameters: I - m d^2 = -0.03" in bad["error"]  # I - m d^2 <= 0: the run fails and "metrics" not in bad
     md = (folder / "summary.md").read_text()
-    assert "4 runs: 2 done, 2 failed, 0 missing" in md and "| m=-1.0,seed=0 | BlockError: " in md
-    assert "| -1.0 |  | 0 | 2 |" in md
-    good = json.loads((folder / "runs" / "m=4.0,seed=1.json").read_text())
-    serial = run_one("thesis.ch2.comparison", {"t_end": 0.5, "variants": ["ISM"], "m": 4.0, "seed": 1})
+    assert "4 runs: 2 done, 2 failed, 0 missing" in md and "| I=0.01,seed=0 | BlockError: " in md
+    assert "| 0.01 |  | 0 | 2 |" in md
+    good = json.loads((folder / "runs" / "I=3.7,seed=1.json").read_text())
+    serial = run_one("thesis.ch2.comparison", {"t_end": 0.5, "variants": ["ISM"], "I": 3.7, "seed": 1})
     assert good["metrics"] == serial["metrics"]
     assert good["metrics"]["plant.m"] == plant_mass_inertia(dict(get("thesis.ch2.comparison").defaults, seed=1))[0]
     assert "ISM.IAE.x_e" in good["metrics"] and "ISM.TV_tau[2]" in good["metrics"]
-    assert (folder / "results" / "m=4.0,seed=1" / "ISM.csv").read_text().startswith("time,")
-    assert not (folder / "results" / "m=-1.0,seed=1").exists()
+    assert (folder / "results" / "I=3.7,seed=1" / "ISM.csv").read_text().startswith("time,")
+    assert not (folder / "results" / "I=0.01,seed=1").exists()
     assert main(argv) == 0
     assert "0 runs executed, 4 already done, 2 failed" in capsys.readouterr().out
 
@@ -183,6 +183,8 @@ def test_cli_sweep_of_ch2_records_failed_runs_and_resumes(tmp_path, capsys):
     (["examples.pid_msd", "--grid", "kp=1,,2"], "--grid 'kp=1,,2' has an empty value"),
     (["examples.pid_msd", "--grid", "kp=1,1"], "--grid 'kp' repeats a value: [1, 1]"),
     (["examples.pid_msd", "--grid", "kp=1,2", "--set", "kp=3"], "parameter(s) kp set twice"),
+    (["examples.pid_msd", "--grid", "mass=1.0,-1.0"], "parameter mass = -1.0 must be a finite number > 0 kg"),
+    (["thesis.ch2.comparison", "--grid", "m=4.0,-2.0"], "parameter m = -2.0 must be a finite number > 0 kg"),
     (["thesis.ch2.comparison", "--seeds", "0"], "--seeds 0 must be a positive integer"),
     (["thesis.ch2.comparison", "--seeds", "-3"], "--seeds -3 must be a positive integer"),
     (["examples.pid_msd", "--workers", "0"], "--workers 0 must be a positive integer"),
