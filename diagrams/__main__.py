@@ -1,4 +1,4 @@
-"""Command line: ``python -m diagrams list | run NAME --out DIR | reproduce --out DIR | draw NAME --out FILE | bench
+"""Command line: ``python -m diagrams list | show NAME | run NAME --out DIR | reproduce --out DIR | draw NAME --out FILE | bench
 | sweep NAME --out DIR [--grid k=1,2] [--seeds N] | sweep-summary DIR``.
 
 Exit codes (the same as ``python -m fmus``): 0 done; 2 bad arguments (an unknown scenario, parameter
@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 BAD_ARGUMENTS, RUN_FAILED = 2, 1  # argparse's own refusals exit with 2 too
 
@@ -17,6 +18,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m diagrams", description=__doc__)
     sub = ap.add_subparsers(dest="cmd", required=True)
     sub.add_parser("list", help="list the registered scenarios")
+    shw = sub.add_parser("show", help="a scenario's parameters (defaults, units, what each accepts) and variants")
+    shw.add_argument("name")
     run = sub.add_parser("run", help="run one scenario and write its CSV, metrics and figures")
     run.add_argument("name")
     run.add_argument("--out", required=True, help="output folder")
@@ -29,7 +32,7 @@ def main(argv=None) -> int:
     rep.add_argument("--only", action="append", default=None, metavar="NAME", help="run only these scenarios")
     drw = sub.add_parser("draw", help="write a scenario's wiring as DOT (SVG/PNG with Graphviz)")
     drw.add_argument("name")
-    drw.add_argument("--out", required=True, help="FILE.dot, FILE.svg or FILE.png")
+    drw.add_argument("--out", required=True, help="FILE.dot, FILE.svg, FILE.png or FILE.pdf")
     drw.add_argument("--variant", default=None, help="which variant's diagram (default: the first)")
     drw.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
     swp = sub.add_parser("sweep", help="run a scenario over a parameter grid and/or seeds on dask.distributed")
@@ -57,6 +60,8 @@ def main(argv=None) -> int:
         if args.cmd == "list":
             for name in scenarios.names():
                 print(f"{name:32s} {scenarios.describe(name)}")
+        elif args.cmd == "show":
+            print(scenarios.show(args.name))
         elif args.cmd == "run":
             out = scenarios.run_scenario(args.name, scenarios.parse_overrides(args.set), args.out,
                                          figures=not args.no_figures,
@@ -67,7 +72,12 @@ def main(argv=None) -> int:
 
             print(f"wrote {reproduce(args.out, args.only)}")
         elif args.cmd == "draw":
-            from .draw import draw
+            from .draw import FORMATS, draw
+
+            if Path(args.out).suffix not in FORMATS:
+                print(f"error: cannot draw to {args.out!r}: the suffix must be one of {', '.join(FORMATS)}",
+                      file=sys.stderr)
+                return BAD_ARGUMENTS
 
             sc = scenarios.get(args.name)
             variants = sc.build(sc.params(scenarios.parse_overrides(args.set)))

@@ -1,4 +1,4 @@
-"""A diagram's wiring as Graphviz DOT text (and SVG/PNG where the ``dot`` program exists)."""
+"""A diagram's wiring as Graphviz DOT text (and SVG/PNG/PDF where the ``dot`` program exists)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,9 @@ from pathlib import Path
 
 from .graph import Diagram, flatten
 
-__all__ = ["to_dot", "draw"]
+__all__ = ["to_dot", "draw", "FORMATS"]
+
+FORMATS = (".dot", ".svg", ".png", ".pdf")  #: what draw() writes
 
 
 def _q(s: str) -> str:
@@ -43,16 +45,19 @@ def to_dot(diagram: Diagram) -> str:
 
 
 def draw(diagram: Diagram, path) -> list[Path]:
-    """Write ``path`` as DOT (``.dot``) or, with Graphviz installed, SVG/PNG; always writes the .dot."""
+    """Write ``path`` as DOT (``.dot``) or, with Graphviz's ``dot`` program, rendered as SVG, PNG or PDF
+    (the ``.dot`` beside it is written too). Another suffix is refused before anything is written."""
     path = Path(path)
+    if path.suffix not in FORMATS:
+        raise ValueError(f"cannot draw to {path.name!r}: the suffix must be one of {', '.join(FORMATS)}")
+    exe = shutil.which("dot")
+    if path.suffix != ".dot" and exe is None:
+        raise FileNotFoundError(f"rendering {path.suffix} needs Graphviz's 'dot' program (apt-get install graphviz); "
+                                f"{path.with_suffix('.dot').name} can be written without it")
     dot_path = path.with_suffix(".dot")
     dot_path.write_text(to_dot(diagram))
     written = [dot_path]
-    if path.suffix in (".svg", ".png"):
-        exe = shutil.which("dot")
-        if exe is None:
-            raise FileNotFoundError(f"wrote {dot_path}; rendering {path.suffix} needs Graphviz's 'dot' program "
-                                    "(apt-get install graphviz)")
+    if path.suffix != ".dot":
         subprocess.run([exe, f"-T{path.suffix[1:]}", str(dot_path), "-o", str(path)], check=True)
         written.append(path)
     return written

@@ -4,6 +4,7 @@ first asked for), the report that sets them beside the thesis (:mod:`.report`), 
 their parameters (:mod:`.sweep`).
 """
 
-from .registry import Scenario, ScenarioError, describe, get, names, parse_overrides, register, run_scenario
+from .registry import (Scenario, ScenarioError, describe, get, names, parse_overrides, register, run_scenario,
+                       show)
 
-__all__ = ["Scenario", "ScenarioError", "describe", "get", "names", "parse_overrides", "register", "run_scenario"]
+__all__ = ["Scenario", "ScenarioError", "describe", "get", "names", "parse_overrides", "register", "run_scenario", "show"]

@@ -22,7 +22,7 @@ from typing import Callable
 from .index import INDEX
 from .parameters import Param, ParameterValueError
 
-__all__ = ["Scenario", "register", "get", "names", "describe", "run_scenario", "parse_overrides", "ScenarioError", "jsonable"]
+__all__ = ["Scenario", "register", "get", "names", "describe", "show", "run_scenario", "parse_overrides", "ScenarioError", "jsonable"]
 
 
 class ScenarioError(ValueError):
@@ -94,6 +94,17 @@ def get(name: str) -> Scenario:
 
 
 _NON_FINITE = ("nan", "inf", "+inf", "-inf", "infinity", "-infinity")
+
+
+def show(name: str) -> str:
+    """A scenario in words: its line, each parameter (default, unit, what it accepts, one line), its variants."""
+    sc = get(name)
+    rows = [(k, repr(spec.default), spec.accepts(), spec.doc) for k, spec in sc.specs.items()]
+    w = [max(len(r[i]) for r in rows) for i in range(3)]
+    lines = [f"{sc.name}: {sc.description}", "", "parameters (--set NAME=VALUE):"]
+    lines += [f"  {k:{w[0]}s}  {d:{w[1]}s}  {a:{w[2]}s}  {doc}".rstrip() for k, d, a, doc in rows]
+    lines += ["", "variants: " + ", ".join(sc.build(sc.params()))]
+    return "\n".join(lines)
 
 
 def parse_overrides(items) -> dict:

@@ -71,6 +71,20 @@ def test_draw_dot_names_blocks_ports_and_units(tmp_path):
         assert (tmp_path / "w.svg").read_text().lstrip().startswith(("<?xml", "<svg"))
 
 
+@pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz's dot program is not installed")
+def test_draw_renders_pdf_and_png(tmp_path):
+    assert main(["draw", "examples.pid_msd", "--out", str(tmp_path / "w.pdf")]) == 0
+    assert (tmp_path / "w.pdf").read_bytes().startswith(b"%PDF")
+    assert main(["draw", "examples.pid_msd", "--out", str(tmp_path / "w.png")]) == 0
+    assert (tmp_path / "w.png").read_bytes().startswith(b"\x89PNG")
+
+
+def test_draw_refuses_a_suffix_it_cannot_write_and_writes_nothing(tmp_path, capsys):
+    assert main(["draw", "examples.pid_msd", "--out", str(tmp_path / "w.jpeg")]) == 2
+    assert "cannot draw to" in (err := capsys.readouterr().err) and "one of .dot, .svg, .png, .pdf" in err
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_report_tables_set_thesis_beside_ours():
     md = table_markdown({"variants": {"A": {"IAE": {"x_e": 1.23456}}}, "thesis": {"A": {"IAE": {"x_e": 2.0}}}})
     assert "| A | IAE | x_e | 1.235 | 2 |" in md
@@ -129,3 +143,14 @@ def test_thesis_parameters_are_checked_by_their_kind_and_range(name, setting, me
     from diagrams.scenarios import ScenarioError, get, parse_overrides
     with pytest.raises(ScenarioError, match=re.escape(message)):
         get(name).params(parse_overrides([setting]))
+
+
+def test_show_lists_parameters_with_units_ranges_and_the_variants(capsys):
+    assert main(["show", "thesis.ch2.comparison"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("thesis.ch2.comparison: Thesis 2.5.2")
+    assert "  m  " in out and "a finite number > 0 kg" in out and "robot mass (2.5)" in out
+    assert "a word (one of torque, acceleration)" in out
+    assert out.rstrip().endswith("variants: ISM, ISMC, FISM, FFOISM")
+    assert main(["show", "nope"]) == 2
+    assert "unknown scenario 'nope'" in capsys.readouterr().err
