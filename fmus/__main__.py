@@ -13,6 +13,7 @@ FMU failed).
 from __future__ import annotations
 
 import argparse
+import logging
 import sys
 from typing import Sequence
 
@@ -74,6 +75,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ValueError as error:
         parser.error(str(error))  # exit status 2
     out = args.out or f"{args.name}.fmu"
+    logging.basicConfig(level=logging.INFO, format="%(message)s", stream=sys.stderr)  # what it builds, as it builds
     try:
         path = export_fmu(plant, out, fmi_version=version, interfaces=interfaces, binary=not args.source_only)
     except (ValueError, FMUBuildError, OSError) as error:

@@ -4,6 +4,7 @@ with the platform binary (:func:`export_fmu`)."""
 from __future__ import annotations
 
 import datetime as _dt
+import logging
 import math
 import os
 import tempfile
@@ -17,6 +18,8 @@ from .c_source import RUNTIME_FILES, model_sources, runtime_source
 from .identity import TOKEN_PLACEHOLDER, content_token, timestamp as _timestamp
 from .layout import variable_layout
 from .model_description import build_description, model_description
+
+_LOG = logging.getLogger("fmus.export")
 
 __all__ = ["SUPPORTED_VERSIONS", "SUPPORTED_INTERFACES", "fmu_files", "export_fmu", "resolve_plant", "resolve_version",
            "resolve_interfaces"]
@@ -133,7 +136,10 @@ def export_fmu(plant: SymbolicPlant | str, path: str | os.PathLike, fmi_version:
     if not path.parent.is_dir():
         raise ValueError(f"cannot write the FMU of plant '{plant.name}' to {path}: "
                          f"directory {path.parent} does not exist")
+    what = f"FMI {fmi_version} {'+'.join(i.upper() for i in resolve_interfaces(interfaces))} FMU of '{plant.name}'"
+    _LOG.info("generating the C sources and model description of the %s", what)
     if binary:
+        _LOG.info("building the binary with cmake and the C compiler (a few seconds)")
         with tempfile.TemporaryDirectory(dir=work_dir, prefix=f"fmu-{plant.name}-") as tmp:
             stage = Path(tmp) / "fmu"
             for name, data in files.items():
@@ -145,4 +151,5 @@ def export_fmu(plant: SymbolicPlant | str, path: str | os.PathLike, fmi_version:
                 if binary_path.is_file():
                     files[binary_path.relative_to(stage).as_posix()] = binary_path.read_bytes()
     path.write_bytes(zip_archive(files))
+    _LOG.info("wrote %s (%d files)", path, len(files))
     return path

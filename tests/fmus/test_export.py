@@ -662,6 +662,9 @@ def test_cli_lists_and_exports(tmp_path):
     out = tmp_path / "robot.fmu"
     run = _cli("export", "dynamic_robot", "--fmi", "3.0", "--interfaces", "cs", "--out", str(out))
     assert run.returncode == 0, run.stderr
+    assert run.stderr.splitlines() == [  # what it builds, as it builds it
+        "generating the C sources and model description of the FMI 3.0 CS FMU of 'dynamic_robot'",
+        "building the binary with cmake and the C compiler (a few seconds)", f"wrote {out} (9 files)"]
     assert validate_fmu(str(out)) == []
     md = read_model_description(str(out))
     assert md.fmiVersion == "3.0" and md.modelExchange is None and md.coSimulation is not None
