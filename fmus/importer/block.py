@@ -27,6 +27,7 @@ the master calls also when a run fails.
 
 from __future__ import annotations
 
+import difflib
 import math
 from ctypes import c_double, c_uint
 
@@ -56,11 +57,15 @@ class FmuBlock(Block):
     start : ``{name: value}`` start values of other variables (states, inputs) with an exact or
         approximate initial value.
     step_size : the communication step of a co-simulation FMU (default: the model description's
-        default experiment step size).
+        default experiment step size; with neither, ``sample_time`` stays None and the master's ``dt``
+        is the step).
     tolerance : passed to the FMU's setup (``fmi2SetupExperiment`` / ``fmi3EnterInitializationMode``).
     instance_name : the FMU instance's name (default: the model name); the diagram's block name
         is used if set when the block starts.
     logging : ask the FMU to log (``loggingOn``); its messages are kept in :attr:`log` either way.
+    observe : names of further variables (locals, parameters, calculated parameters, ...) recorded as
+        output ports named like them, without direct feedthrough, read after each step (CS) or at each
+        evaluation (ME); integers and Booleans as floats.
     vectors : group scalarised arrays (``q[1]``, ``q[2]``, ``q[3]``, as FMI 2.0 writes them) into one
         vector port ``q``; by default every variable is its own port, named verbatim.
     """
@@ -70,7 +75,8 @@ class FmuBlock(Block):
 
     def __init__(self, path, interface: str = "auto", parameters: dict | None = None,
                  start: dict | None = None, step_size: float | None = None, tolerance: float | None = None,
-                 instance_name: str | None = None, logging: bool = False, vectors: bool = False):
+                 instance_name: str | None = None, logging: bool = False, vectors: bool = False,
+                 observe=()):
         self.path, md = read_archive(path)
         self.md = md
         self.version = md.fmiVersion[0]
@@ -98,32 +104,32 @@ class FmuBlock(Block):
             self.set_parameter(name, value)
         self.structural = {v.valueReference: number(self.parameter_values.get(v.name, v.start), v.type)
                            for v in md.modelVariables if v.causality == "structuralParameter"}
-        self._ports(vectors)
+        self._ports(vectors, observe)
         for name, value in (start or {}).items():
             self.set_start(name, value)
         self.fmu, self.folder, self.log = None, None, []
         if interface == "cs":
             step = step_size if step_size is not None else (
                 md.defaultExperiment.stepSize if md.defaultExperiment and md.defaultExperiment.stepSize else None)
-            if step is None:
-                raise BlockError(f"FmuBlock {self.path.name!r}: give step_size (the model description has no "
-                                 "default experiment step size)")
-            if not float(step) > 0:
+            if step is not None and not float(step) > 0:
                 raise BlockError(f"FmuBlock {self.path.name!r}: step_size = {step!r} must be > 0")
-            self.sample_time, self.cosim = float(step), True
+            self.sample_time = None if step is None else float(step)  # None: the master's dt
+            self.cosim = True
         else:
             self.hybrid = True
             self.needs_completed_step = bool(md.modelExchange.needsCompletedIntegratorStep)
             self.n_states, self.n_events = self._fmi_class.counts(md, self.size)
 
     # -- declaration -----------------------------------------------------------------
-    def _ports(self, vectors: bool):
+    def _ports(self, vectors: bool, observe):
         md = self.md
         usable = set(self._fmi_class.types) | FLOATS
         ins = [v for v in md.modelVariables if v.causality == "input" and v.type in usable]
         outs = [v for v in md.modelVariables if v.causality == "output" and v.type in usable]
         group = vector_ports if vectors else (lambda vs: [(v.name, [v]) for v in vs])
         self.in_ports, self.out_ports = group(ins), group(outs)
+        observed = self._observed(observe, usable)
+        self.out_ports += [(v.name, [v]) for v in observed]
         port_of = {v.name: name for name, vs in self.in_ports for v in vs}
         deps = {u.variable.name: u.dependencies for u in md.outputs}
 
@@ -132,14 +138,43 @@ class FmuBlock(Block):
             unit = None if None in units else port_unit(units)
             size = sum(self.size(v) for v in vs)
             on = None
-            if depends:
+            if vs[0] in observed:
+                on = ()
+            elif depends:
                 lists = [deps.get(v.name) for v in vs]
                 if all(d is not None for d in lists):  # declared: only the inputs it lists
                     on = tuple(dict.fromkeys(port_of[x.name] for d in lists for x in d if x.name in port_of))
-            return Port(name, size, unit, vs[0].description or "", on)
+            text = vs[0].description or ""
+            if not depends:  # an input: its start value, for the master's unconnected-input error
+                starts = [v.start for v in vs]
+                if None not in starts:
+                    shown = starts[0] if len(starts) == 1 else f"[{', '.join(map(str, starts))}]"
+                    text = f"{text} (start {shown})".strip()
+            return Port(name, size, unit, text, on)
 
         self.set_ports([port(n, vs) for n, vs in self.in_ports],
                        [port(n, vs, True) for n, vs in self.out_ports])
+
+    def _observed(self, names, usable) -> list:
+        """The variables of ``observe``, checked: known, not a port already, of a numeric type."""
+        if isinstance(names, str):
+            names = [names]
+        ports = {n for n, _ in self.in_ports + self.out_ports}
+        out = []
+        for name in names:
+            var = self.by_name.get(name)
+            if var is None:
+                near = difflib.get_close_matches(str(name), list(self.by_name), n=5)
+                raise BlockError(f"FMU {self.path.name!r} has no variable {name!r} to observe; near names: "
+                                 f"{', '.join(near) or 'none'}")
+            if name in ports:
+                raise BlockError(f"FMU {self.path.name!r}: {name!r} is a port already; observe names "
+                                 "variables that are not inputs or outputs")
+            if var.type not in usable:
+                raise BlockError(f"FMU {self.path.name!r}: cannot observe {name!r} of type {var.type}")
+            if var not in out:
+                out.append(var)
+        return out
 
     def size(self, var) -> int:
         """How many values the variable ``var`` holds (FMI 3.0 arrays, structural parameters included)."""
