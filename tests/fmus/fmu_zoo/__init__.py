@@ -4,7 +4,9 @@ They exercise what tool FMUs do and our own exporter does not: state events, tim
 type, arrays, arrays sized by structural parameters (set in Configuration Mode), direct feedthrough with and
 without declared dependencies, input and output derivatives, FMU states, a failing ``doStep``, a model that
 ends the simulation itself (Stair's ``t_stop``: ``terminateSimulation``; FMI 2.0 Co-Simulation: ``fmi2DoStep``
-returns ``fmi2Discard`` and ``fmi2Terminated`` is true), and a binary without the optional functions.  Each
+returns ``fmi2Discard`` and ``fmi2Terminated`` is true), events that need several passes of the event iteration,
+step events and an end of the simulation asked for by ``CompletedIntegratorStep`` (``Steps``), and a binary
+without the optional functions.  Each
 model is built for FMI 2.0 and 3.0 with Model Exchange and Co-Simulation in one binary (``Failing``: Co-Simulation
 only; ``NoOptional``: FMI 2.0 only; ``StateSpace``: FMI 3.0 only).  Co-Simulation integrates with classical RK4 at
 the fixed internal step ``CS_STEP`` (restarted after each event), stepping exactly onto time events and locating
@@ -32,7 +34,7 @@ from xml.etree import ElementTree
 import fmpy
 
 __all__ = ["MODELS", "FMUS", "CS_STEP", "PLATFORMS", "model_description", "build", "build_all", "corrupt_fmu",
-           "fmu_without_model_description", "fmu_without_binary", "fmu_with_malformed_xml"]
+           "fmu_without_model_description", "fmu_without_binary", "fmu_with_malformed_xml", "fmu_without_step_size"]
 
 HERE = Path(__file__).resolve().parent
 SRC = HERE / "src"
@@ -50,6 +52,7 @@ MODELS = {
     "Failing": ("integrator.c", ("FAILING",), ("2.0", "3.0")),
     "NoOptional": ("integrator.c", ("NO_OPTIONAL",), ("2.0",)),
     "StateSpace": ("statespace.c", (), ("3.0",)),
+    "Steps": ("steps.c", (), ("2.0", "3.0")),
 }
 FMUS = tuple((name, version) for name, (_, _, versions) in MODELS.items() for version in versions)
 
@@ -176,3 +179,20 @@ def fmu_with_malformed_xml(src_fmu, out_dir) -> Path:
     src_fmu = Path(src_fmu)
     return _copy(src_fmu, _out(out_dir) / f"{src_fmu.stem}-malformed.fmu", keep=lambda name: True,
                  replace=lambda name, data: data[: len(data) // 2] if name == "modelDescription.xml" else data)
+
+
+def fmu_without_step_size(src_fmu, out_dir) -> Path:
+    """A copy of ``src_fmu`` whose DefaultExperiment gives no stepSize."""
+    src_fmu = Path(src_fmu)
+
+    def drop(name, data):
+        if name != "modelDescription.xml":
+            return data
+        text = data.decode()
+        start = text.index("<DefaultExperiment")
+        end = text.index("/>", start)
+        head = text[start:end]
+        cut = head.index(' stepSize="')
+        head = head[:cut] + head[head.index('"', cut + 11) + 1:]
+        return (text[:start] + head + text[end:]).encode()
+    return _copy(src_fmu, _out(out_dir) / f"{src_fmu.stem}-nostep.fmu", keep=lambda name: True, replace=drop)

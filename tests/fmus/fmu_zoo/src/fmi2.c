@@ -155,7 +155,7 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     zoo_refresh(&inst->s);
     if (inst->cs) {  /* Co-Simulation handles the initial event here; Model Exchange in fmi2NewDiscreteStates */
         inst->s.state = STEP;
-        zoo_event(&inst->s);
+        zoo_event_iteration(&inst->s);
     } else {
         inst->s.state = EVENT;
     }
@@ -286,7 +286,7 @@ fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *eventInfo) {
     zoo_event(&inst->s);
     const Events *ev = &inst->s.ev;
     *eventInfo = (fmi2EventInfo){
-        .newDiscreteStatesNeeded = fmi2False,
+        .newDiscreteStatesNeeded = ev->again,
         .terminateSimulation = ev->terminate,
         .nominalsOfContinuousStatesChanged = fmi2False,
         .valuesOfContinuousStatesChanged = ev->values_changed,
@@ -302,6 +302,8 @@ fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *eventInfo) {
 
 fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c) {
     BEGIN(ME | EVENT);
+    if (inst->s.ev.again)
+        return fail(inst, "%s: the event iteration is not finished (newDiscreteStatesNeeded was fmi2True)", __func__);
     inst->s.state = CONT;
     return fmi2OK;
 }
@@ -309,7 +311,12 @@ fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c) {
 fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean noSetFMUStatePriorToCurrentPoint,
                                        fmi2Boolean *enterEventMode, fmi2Boolean *terminateSimulation) {
     BEGIN(ME | CONT);
-    *enterEventMode = *terminateSimulation = fmi2False;
+    bool terminate = false;
+    *enterEventMode = model.completed && model.completed(inst->s.m, inst->s.time, &terminate);
+    *terminateSimulation = terminate;
+    if (terminate)
+        ended(inst, fmi2OK, "%s: the model ends the simulation at t = %g (terminateSimulation)", __func__,
+              inst->s.time);
     return fmi2OK;
 }
 

@@ -178,7 +178,7 @@ fmi3Status fmi3ExitInitializationMode(fmi3Instance instance) {
     zoo_refresh(&inst->s);
     if (inst->cs) {  /* Co-Simulation handles the initial event here; Model Exchange in fmi3UpdateDiscreteStates */
         inst->s.state = STEP;
-        zoo_event(&inst->s);
+        zoo_event_iteration(&inst->s);
     } else {
         inst->s.state = EVENT;
     }
@@ -356,7 +356,8 @@ fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean *discrete
     BEGIN(ME | EVENT);
     zoo_event(&inst->s);
     const Events *ev = &inst->s.ev;
-    *discreteStatesNeedUpdate = *nominalsOfContinuousStatesChanged = false;
+    *discreteStatesNeedUpdate = ev->again;
+    *nominalsOfContinuousStatesChanged = false;
     *terminateSimulation = ev->terminate;
     *valuesOfContinuousStatesChanged = ev->values_changed;
     *nextEventTimeDefined = ev->next_time_defined;
@@ -369,6 +370,8 @@ fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean *discrete
 
 fmi3Status fmi3EnterContinuousTimeMode(fmi3Instance instance) {
     BEGIN(ME | EVENT);
+    if (inst->s.ev.again)
+        return fail(inst, "%s: the event iteration is not finished (discreteStatesNeedUpdate was true)", __func__);
     inst->s.state = CONT;
     return fmi3OK;
 }
@@ -376,7 +379,11 @@ fmi3Status fmi3EnterContinuousTimeMode(fmi3Instance instance) {
 fmi3Status fmi3CompletedIntegratorStep(fmi3Instance instance, fmi3Boolean noSetFMUStatePriorToCurrentPoint,
                                        fmi3Boolean *enterEventMode, fmi3Boolean *terminateSimulation) {
     BEGIN(ME | CONT);
-    *enterEventMode = *terminateSimulation = false;
+    bool terminate = false;
+    *enterEventMode = model.completed && model.completed(inst->s.m, inst->s.time, &terminate);
+    *terminateSimulation = terminate;
+    if (terminate)
+        ended(inst, "%s: the model ends the simulation at t = %g (terminateSimulation)", __func__, inst->s.time);
     return fmi3OK;
 }
 

@@ -138,8 +138,16 @@ void zoo_event(Sim *s) {
     s->ev.values_changed = false;
     s->ev.next_time_defined = false;
     s->ev.terminate = false;
+    s->ev.again = false;
     if (model.event) model.event(s->m, s->time, &s->ev);
     zoo_update(s->m, s->time, s->t_in);
+}
+
+void zoo_event_iteration(Sim *s) {
+    for (int k = 0; k < 100; k++) {
+        zoo_event(s);
+        if (!s->ev.again || s->ev.terminate) break;
+    }
 }
 
 /* one RK4 step from (t, x0) over h; leaves the model at t + h, updated */
@@ -208,7 +216,10 @@ void zoo_integrate(Sim *s, double t_end) {
         double offset = locate(s->m, t, t1 - t, s->t_in, x0, z0);
         if (offset >= 0 && t + offset < t1) t1 = t + offset, time_event = false;
         s->time = t1;
-        if (offset >= 0 || time_event) zoo_event(s);
+        if (offset >= 0 || time_event) zoo_event_iteration(s);
+        bool terminate = false;
+        if (model.completed && !s->ev.terminate && model.completed(s->m, t1, &terminate)) zoo_event_iteration(s);
+        if (terminate) s->ev.terminate = true;
     }
 }
 

@@ -40,6 +40,7 @@ typedef struct {
     bool next_time_defined;  /* a time event is scheduled at next_time */
     double next_time;
     bool terminate;          /* the model ends the simulation at this event (terminateSimulation) */
+    bool again;              /* the event iteration needs another pass (newDiscreteStatesNeeded) */
 } Events;
 
 typedef struct Model Model;
@@ -66,6 +67,9 @@ typedef struct {
     void (*initialize)(Model *m);  /* the calculated start values (of states), in Initialization Mode */
     void (*configure)(Model *m);   /* FMI 3.0, leaving Configuration Mode: resize the arrays to the structural
                                       parameters (NULL: there are none) */
+    /* after an accepted integrator step at t (ME: CompletedIntegratorStep; CS: each internal step): true asks for an
+       event (enterEventMode); *terminate ends the simulation (terminateSimulation) */
+    bool (*completed)(Model *m, double t, bool *terminate);
 } ModelInfo;
 
 extern const ModelInfo model;
@@ -109,8 +113,10 @@ bool zoo_access(Sim *s, const unsigned vr[], size_t nvr, Type type, void *values
                 char *msg, size_t size);
 /* the index of the continuous state that is variable vr, or -1 */
 int zoo_state_index(unsigned vr);
-/* an event iteration at the current time */
+/* one pass of the event iteration at the current time (s->ev.again: another one is needed) */
 void zoo_event(Sim *s);
+/* the whole event iteration (passes until none is needed, at most 100), as Co-Simulation does it internally */
+void zoo_event_iteration(Sim *s);
 /* Co-Simulation: integrate from s->time to t_end with RK4 steps of at most model.cs_step, stepping exactly onto time
    events (onto t_end for one within TIME_EPS of it) and locating state events (sign changes of the event indicators)
    inside a step, then handling them; stops early, at the event, if one ends the simulation (s->ev.terminate, which
