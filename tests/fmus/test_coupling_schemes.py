@@ -12,22 +12,14 @@ import pytest
 
 pytest.importorskip("fmpy")
 
-from blocks import Gain  # noqa: E402
-from diagrams import Diagram, simulate  # noqa: E402
-from fmus import FmuBlock  # noqa: E402
+from diagrams import simulate  # noqa: E402
+from tests.fmus.integrator_loop import integrator_loop  # noqa: E402
 
 H, T_END = 0.1, 3.0
 
 
 def _loop(zoo, version, coupling):
-    d = Diagram()
-    d.add("a", FmuBlock(zoo[("Integrator", version)], interface="cs", step_size=H, start={"x": 1.0}))
-    d.add("b", FmuBlock(zoo[("Integrator", version)], interface="cs", step_size=H))
-    d.add("minus", Gain(-1.0))
-    d.connect("b.x", "minus.u", check_units=False)
-    d.connect("minus.y", "a.u", check_units=False)
-    d.connect("a.x", "b.u", check_units=False)
-    return simulate(d, T_END, H, coupling=coupling)
+    return simulate(integrator_loop(zoo, version, H), T_END, H, coupling=coupling)
 
 
 def _by_hand(n, gauss_seidel):

@@ -12,7 +12,8 @@ import pytest
 fmpy = pytest.importorskip("fmpy")
 
 from tests.fmus import fmu_zoo  # noqa: E402
-from blocks import Constant, FromArray, Gain, Sine  # noqa: E402
+from tests.fmus.integrator_loop import integrator_loop  # noqa: E402
+from blocks import Constant, FromArray, Sine  # noqa: E402
 from diagrams import Diagram, simulate  # noqa: E402
 from diagrams import SimulationError  # noqa: E402
 from fmus import FmuBlock, FmuError  # noqa: E402
@@ -145,16 +146,9 @@ def test_output_derivatives_drive_the_extrapolation_of_coupled_fmus(zoo, version
     h = math.pi / 60
     errors = {}
     for ex in ("hold", "linear"):
-        d = Diagram()
-        d.add("i1", FmuBlock(zoo[("Integrator", version)], interface="cs", step_size=h, start={"x": 1.0}))
-        d.add("i2", FmuBlock(zoo[("Integrator", version)], interface="cs", step_size=h))
-        d.add("neg", Gain(-1.0))
-        d.connect("i2.x", "neg.u", check_units=False)
-        d.connect("neg.y", "i1.u", check_units=False)
-        d.connect("i1.x", "i2.u", check_units=False)
-        res = simulate(d, 2 * math.pi, h, coupling="jacobi", extrapolation=ex)
-        errors[ex] = max(np.abs(res["i1.x"][:, 0] - np.cos(res.time)).max(),
-                         np.abs(res["i2.x"][:, 0] - np.sin(res.time)).max())
+        res = simulate(integrator_loop(zoo, version, h), 2 * math.pi, h, coupling="jacobi", extrapolation=ex)
+        errors[ex] = max(np.abs(res["a.x"][:, 0] - np.cos(res.time)).max(),
+                         np.abs(res["b.x"][:, 0] - np.sin(res.time)).max())
     print(errors)
     assert errors["linear"] < 0.1 * errors["hold"]
 
