@@ -68,7 +68,7 @@ def test_table_4_1_ranking_under_our_reading(comparison, comparison_unlimited):
     _table(f"ours, t_end = {T_CMP} s, DPSM unlimited", u)
     for n in INDEX_NAMES:
         assert v["DSM"][n]["E_f"] < v["DPSM"][n]["E_f"], n      # thesis' ranking reversed
-        assert u["DPSM"][n]["E_f"] == pytest.approx(u["DSM"][n]["E_f"], rel=0.05), n
+        assert u["DPSM"][n]["E_f"] == pytest.approx(u["DSM"][n]["E_f"], rel=0.03), n  # README: within 3 % (ITSE 2.7 %)
 
 
 def test_figure_eight_converges_within_limits(tmp_path):
