@@ -48,10 +48,11 @@ from typing import Any, Iterable, Sequence
 
 import numpy as np
 
+from .checks import format_value
 from .contract import checked_outputs, checked_vector
 from .errors import BlockError, ParameterError, TerminateSimulation
 
-__all__ = ["Port", "Parameter", "Block", "BlockError", "ParameterError", "TerminateSimulation"]
+__all__ = ["Port", "Parameter", "check_parameter", "Block", "BlockError", "ParameterError", "TerminateSimulation"]
 
 
 @dataclass(frozen=True)
@@ -81,14 +82,28 @@ class Parameter:
     """A validated block parameter (a descriptor).
 
     ``Parameter(default, unit="kg", low=0, low_open=True)`` refuses ``m = -1`` with
-    a message naming the block, the parameter, the value and the bound.
+    a message naming the block, the parameter, the value and the bound. With or
+    without bounds a value must be a finite real number (no string, bool, NaN or
+    inf) of the declared shape: a scalar by default, ``size=n`` a vector of n,
+    ``shape=(p, m)`` an array (``None`` for a free length), ``shape=None`` any
+    shape; ``integer=True`` asks for integral values.
+
+    Non-data on purpose: once set, the value lives in the instance's ``__dict__``
+    and is read at plain attribute speed (:meth:`Block.__setattr__` checks it).
     """
 
     def __init__(self, default: Any = None, unit: str | None = None, low: float | None = None,
                  high: float | None = None, low_open: bool = False, high_open: bool = False,
-                 doc: str = ""):
+                 doc: str = "", *, size: int | None = None, shape: tuple | None = (),
+                 integer: bool = False):
         self.default, self.unit, self.doc = default, unit, doc
         self.low, self.high, self.low_open, self.high_open = low, high, low_open, high_open
+        if size is not None:
+            if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or size < 1:
+                raise BlockError(f"Parameter: size {size!r} must be a positive integer")
+            shape = (int(size),)
+        self.shape, self.integer = (None if shape is None else tuple(shape)), integer
+        self.name = "?"
 
     def __set_name__(self, owner, name):
         self.name = name
@@ -99,24 +114,68 @@ class Parameter:
         return self if obj is None else self.default
 
     def check(self, obj, value):
-        """Raise :class:`ParameterError` if ``value`` is out of range."""
-        if self.low is None and self.high is None:
-            return
-        arr = np.asarray(value, dtype=float)
-        where = f"{obj.describe()}: parameter {self.name} = {value!r}"
-        if not np.all(np.isfinite(arr)):
-            raise ParameterError(f"{where} must be finite")
-        unit = f" {self.unit}" if self.unit else ""
-        if self.low is not None:
-            bad = arr <= self.low if self.low_open else arr < self.low
-            if np.any(bad):
-                op = ">" if self.low_open else ">="
-                raise ParameterError(f"{where} must be {op} {self.low}{unit}")
-        if self.high is not None:
-            bad = arr >= self.high if self.high_open else arr > self.high
-            if np.any(bad):
-                op = "<" if self.high_open else "<="
-                raise ParameterError(f"{where} must be {op} {self.high}{unit}")
+        """Raise :class:`ParameterError` unless ``value`` is finite, of the declared shape and in range;
+        else return it as a float array."""
+        return _check_value(obj, self.name, value, self.shape, self.integer, self.unit,
+                            self.low, self.high, self.low_open, self.high_open)
+
+
+def _shape_text(shape) -> str:
+    if shape == ():
+        return "a scalar"
+    return "shape (" + ", ".join("n" if s is None else str(s) for s in shape) + ("," if len(shape) == 1 else "") + ")"
+
+
+def _check_value(obj, name, value, shape, integer, unit, low, high, low_open, high_open) -> np.ndarray:
+    """``value`` as a float array after the checks of :meth:`Parameter.check` (the one implementation)."""
+    where = f"{obj.describe()}: parameter {name} = {format_value(value)}"
+    try:
+        arr = np.asarray(value)
+    except (TypeError, ValueError):  # ragged nested sequences
+        raise ParameterError(f"{where} must be {'an integer' if integer else 'a real number'} "
+                             f"or an array of them") from None
+    if arr.dtype.kind not in "iuf":  # bool, str, object, complex
+        kind = "an integer" if integer else "a real number"
+        got = type(value).__name__ if arr.ndim == 0 else f"elements of type {arr.dtype}"
+        raise ParameterError(f"{where} must be {kind}{' (or an array of them)' if shape != () else ''}, "
+                             f"got {got}")
+    if shape is not None and (arr.ndim != len(shape)
+                              or any(s is not None and s != n for s, n in zip(shape, arr.shape))):
+        raise ParameterError(f"{where} must be {_shape_text(shape)}, got shape {arr.shape}")
+    arr = arr.astype(float)
+    if not np.all(np.isfinite(arr)):
+        raise ParameterError(f"{where} must be finite")
+    if integer and np.any(arr != np.round(arr)):
+        raise ParameterError(f"{where} must be an integer")
+    unit = f" {unit}" if unit else ""
+    if low is not None:
+        bad = arr <= low if low_open else arr < low
+        if np.any(bad):
+            raise ParameterError(f"{where} must be {'>' if low_open else '>='} {low}{unit}")
+    if high is not None:
+        bad = arr >= high if high_open else arr > high
+        if np.any(bad):
+            raise ParameterError(f"{where} must be {'<' if high_open else '<='} {high}{unit}")
+    return arr
+
+
+def check_parameter(block, name: str, value, **spec):
+    """``value`` checked as parameter ``name`` of ``block``, before ``__init__`` converts it: against the
+    :class:`Parameter` the class declares under ``name``, else against ``Parameter(**spec)`` (a scalar
+    by default). Returns a float for a scalar (an int with ``integer=True``), else a float array."""
+    declared = getattr(type(block), name, None)
+    if isinstance(declared, Parameter):
+        if spec:
+            raise TypeError(f"check_parameter: {type(block).__name__}.{name} is a declared Parameter; "
+                            f"its spec is not given again (got {sorted(spec)})")
+        param = declared
+    else:
+        param = Parameter(**spec)
+        param.name = name
+    arr = param.check(block, value)
+    if arr.ndim == 0:
+        return int(arr) if param.integer else float(value)
+    return arr
 
 
 def _ports(spec: Iterable[Port | str]) -> tuple[Port, ...]:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core import Block, BlockError, Port, as_vector
+from ..core import Block, BlockError, Port, as_vector, check_parameter
 
 __all__ = ["Gain", "Sum", "Product", "Saturation"]
 
@@ -13,7 +13,8 @@ class Gain(Block):
     """``y = k u``: ``k`` a scalar (then ``size`` sets the port size) or a matrix (p x m)."""
 
     def __init__(self, k=1.0, size: int = 1):
-        k = np.asarray(k, dtype=float)
+        k = np.asarray(check_parameter(self, "k", k, shape=None))
+        size = check_parameter(self, "size", size, integer=True, low=1)
         if k.ndim == 0:
             self.k, self.matrix = float(k), None
             m = p = size
@@ -37,6 +38,7 @@ class Sum(Block):
     def __init__(self, signs: str = "++", size: int = 1):
         if not signs or set(signs) - {"+", "-"}:
             raise BlockError(f"Sum: signs {signs!r} must be a non-empty string of '+' and '-'")
+        size = check_parameter(self, "size", size, integer=True, low=1)
         self.signs = [1.0 if s == "+" else -1.0 for s in signs]
         self.set_ports(inputs=[Port(f"u{i + 1}", size) for i in range(len(signs))],
                        outputs=[Port("y", size)])
@@ -59,6 +61,7 @@ class Product(Block):
     def __init__(self, ops: str = "**", size: int = 1):
         if not ops or set(ops) - {"*", "/"}:
             raise BlockError(f"Product: ops {ops!r} must be a non-empty string of '*' and '/'")
+        size = check_parameter(self, "size", size, integer=True, low=1)
         self.ops = ops
         self.set_ports(inputs=[Port(f"u{i + 1}", size) for i in range(len(ops))],
                        outputs=[Port("y", size)])
@@ -74,7 +77,9 @@ class Saturation(Block):
     """``y = min(max(u, lower), upper)`` element-wise."""
 
     def __init__(self, lower=-1.0, upper=1.0, size: int = 1):
-        lo, hi = as_vector(lower, size, "Saturation: lower"), as_vector(upper, size, "Saturation: upper")
+        size = check_parameter(self, "size", size, integer=True, low=1)
+        lo = as_vector(check_parameter(self, "lower", lower, shape=None), size, "Saturation: lower")
+        hi = as_vector(check_parameter(self, "upper", upper, shape=None), size, "Saturation: upper")
         if np.any(lo > hi):
             raise BlockError(f"Saturation: lower {lo.tolist()} exceeds upper {hi.tolist()}")
         self.lower, self.upper = lo.tolist(), hi.tolist()

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core import Block, BlockError, Parameter, Port, as_vector
+from ..core import Block, BlockError, Parameter, Port, as_vector, check_parameter
 
 __all__ = ["Integrator", "ZeroOrderHold", "Delay"]
 
@@ -15,8 +15,8 @@ class Integrator(Block):
     outputs_are_states = True
 
     def __init__(self, x0=0.0, size: int | None = None):
-        x0 = np.atleast_1d(np.asarray(x0, dtype=float)).ravel()
-        size = size or x0.size
+        x0 = np.atleast_1d(check_parameter(self, "x0", x0, shape=None)).ravel()
+        size = x0.size if size is None else check_parameter(self, "size", size, integer=True, low=1)
         self.x0 = as_vector(x0, size, "Integrator: x0")
         self.n_states = size
         self.set_ports(inputs=[Port("u", size)], outputs=[Port("y", size, depends_on=())])
@@ -37,7 +37,9 @@ class ZeroOrderHold(Block):
     sample_time = Parameter(None, "s", low=0.0, low_open=True)
 
     def __init__(self, sample_time: float, size: int = 1, offset: float = 0.0):
-        self.sample_time, self.offset = float(sample_time), float(offset)
+        self.sample_time = check_parameter(self, "sample_time", sample_time)
+        self.offset = check_parameter(self, "offset", offset, unit="s")
+        size = check_parameter(self, "size", size, integer=True, low=1)
         self.set_ports(inputs=[Port("u", size)], outputs=[Port("y", size)])
 
     def compute_outputs(self, t, x, u):
@@ -52,10 +54,11 @@ class Delay(Block):
     def __init__(self, sample_time: float, n: int = 1, x0=0.0, size: int = 1):
         if not isinstance(n, int) or n < 1:
             raise BlockError(f"Delay: n = {n!r} must be an integer >= 1")
-        self.sample_time, self.n, self.size = float(sample_time), n, size
-        self.x0 = np.tile(as_vector(x0, size, "Delay: x0"), n)
-        self.n_dstates = n * size
-        self.set_ports(inputs=[Port("u", size)], outputs=[Port("y", size, depends_on=())])
+        self.sample_time = check_parameter(self, "sample_time", sample_time)
+        self.n, self.size = n, check_parameter(self, "size", size, integer=True, low=1)
+        self.x0 = np.tile(as_vector(check_parameter(self, "x0", x0, shape=None), self.size, "Delay: x0"), n)
+        self.n_dstates = n * self.size
+        self.set_ports(inputs=[Port("u", self.size)], outputs=[Port("y", self.size, depends_on=())])
 
     def initial_state(self):
         return self.x0.copy()

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core import Block, BlockError, Port, as_vector
+from ..core import Block, BlockError, Port, as_vector, check_parameter
 
 __all__ = ["StateSpace", "TransferFunction"]
 
@@ -23,16 +23,18 @@ class StateSpace(Block):
         import control
 
         if isinstance(sys, control.TransferFunction):
-            sys = control.tf2ss(sys)
+            sys = control.tf2ss(_checked_tf(self, sys))
         if not isinstance(sys, control.StateSpace):
             raise BlockError(f"StateSpace: expected a control.StateSpace or TransferFunction, "
                              f"got {type(sys).__name__}")
         if sys.dt is True:
             raise BlockError("StateSpace: a discrete system needs a numeric sample time (sys.dt is True)")
         self.sys = sys
-        self.A, self.B, self.C, self.D = (np.asarray(m, dtype=float) for m in (sys.A, sys.B, sys.C, sys.D))
+        self.A, self.B, self.C, self.D = (np.asarray(check_parameter(self, k, m, shape=(None, None)))
+                                          for k, m in zip("ABCD", (sys.A, sys.B, sys.C, sys.D)))
         n, m, p = self.A.shape[0], self.B.shape[1], self.C.shape[0]
-        self.x0 = as_vector(0.0 if x0 is None else x0, n, "StateSpace: x0") if n else np.zeros(0)
+        x0 = 0.0 if x0 is None else check_parameter(self, "x0", x0, shape=None)
+        self.x0 = as_vector(x0, n, f"{self.describe()}: x0") if n else np.zeros(0)
         discrete = bool(sys.dt)
         if discrete:
             self.sample_time, self.n_dstates = float(sys.dt), n
@@ -66,5 +68,14 @@ class TransferFunction(StateSpace):
 
         if not isinstance(sys, control.TransferFunction):
             raise BlockError(f"TransferFunction: expected a control.TransferFunction, got {type(sys).__name__}")
-        super().__init__(control.tf2ss(sys), x0, input_unit, output_unit)
+        super().__init__(control.tf2ss(_checked_tf(self, sys)), x0, input_unit, output_unit)
         self.tf = sys
+
+
+def _checked_tf(block, sys):
+    """``sys`` once its numerator and denominator coefficients are finite numbers (else ParameterError)."""
+    for name in ("num", "den"):
+        for row in getattr(sys, name):
+            for coeffs in row:
+                check_parameter(block, name, coeffs, shape=(None,))
+    return sys

@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
-from ..core import Block, BlockError, Port, as_vector
+from ..core import Block, BlockError, Port, as_vector, check_parameter
 
 __all__ = ["UniformNoise"]
 
@@ -27,15 +25,16 @@ class UniformNoise(Block):
         if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or size < 1:
             raise BlockError(f"UniformNoise: size {size!r} must be an integer >= 1")
         self.size = int(size)
+        for name, v in (("low", low), ("high", high)):
+            check_parameter(self, name, v, shape=None)
         self.low = as_vector(low, self.size, "UniformNoise: low")
         self.high = as_vector(high, self.size, "UniformNoise: high")
-        if not (np.all(np.isfinite(self.low)) and np.all(np.isfinite(self.high))):
-            raise BlockError(f"UniformNoise: low {self.low.tolist()} and high {self.high.tolist()} must be finite")
         if np.any(self.high < self.low):
             raise BlockError(f"UniformNoise: high {self.high.tolist()} must be >= low {self.low.tolist()}")
-        if not (sample_time > 0 and math.isfinite(sample_time)):
-            raise BlockError(f"UniformNoise: sample_time {sample_time!r} must be a positive number")
-        self.seed, self.sample_time, self.offset = int(seed), float(sample_time), float(offset)
+        check_parameter(self, "seed", seed, integer=True, low=0)
+        self.seed = int(seed)
+        self.sample_time = check_parameter(self, "sample_time", sample_time, unit="s", low=0.0, low_open=True)
+        self.offset = check_parameter(self, "offset", offset, unit="s")
         self._range = self.high - self.low
         self._bits = np.random.PCG64(self.seed)
         self._state0 = self._bits.state

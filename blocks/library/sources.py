@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from ..core import Block, BlockError, Port, as_vector
+from ..core import Block, BlockError, Port, as_vector, check_parameter
 
 __all__ = ["Constant", "Step", "Sine", "Clock", "FromArray"]
 
@@ -16,7 +16,7 @@ class Constant(Block):
     """``y = value`` (a scalar or a vector)."""
 
     def __init__(self, value=1.0, unit: str | None = None):
-        v = np.atleast_1d(np.asarray(value, dtype=float)).ravel()
+        v = np.atleast_1d(check_parameter(self, "value", value, shape=None)).ravel()
         self.value = [float(a) for a in v]
         self.set_ports(outputs=[Port("y", len(self.value), unit, "constant value")])
 
@@ -28,9 +28,10 @@ class Step(Block):
     """``y = before`` for ``t < t_step``, ``after`` from ``t_step`` on."""
 
     def __init__(self, t_step: float = 0.0, before=0.0, after=1.0, size: int = 1, unit: str | None = None):
-        self.t_step = float(t_step)
-        self.before = list(as_vector(before, size, "Step: before"))
-        self.after = list(as_vector(after, size, "Step: after"))
+        self.t_step = check_parameter(self, "t_step", t_step)
+        size = check_parameter(self, "size", size, integer=True, low=1)
+        self.before = list(as_vector(check_parameter(self, "before", before, shape=None), size, "Step: before"))
+        self.after = list(as_vector(check_parameter(self, "after", after, shape=None), size, "Step: after"))
         self.set_ports(outputs=[Port("y", size, unit, "step")])
 
     def compute_outputs(self, t, x, u):
@@ -41,7 +42,8 @@ class Sine(Block):
     """``y = bias + amplitude * sin(omega * t + phase)``, omega in rad/s."""
 
     def __init__(self, amplitude=1.0, omega=1.0, phase=0.0, bias=0.0, unit: str | None = None):
-        self.a, self.w, self.p, self.b = (float(v) for v in (amplitude, omega, phase, bias))
+        self.a, self.w, self.p, self.b = (check_parameter(self, k, v) for k, v in (
+            ("amplitude", amplitude), ("omega", omega), ("phase", phase), ("bias", bias)))
         self.set_ports(outputs=[Port("y", 1, unit, "sinusoid")])
 
     def compute_outputs(self, t, x, u):
@@ -71,8 +73,8 @@ class FromArray(Block):
 
     def __init__(self, time, values, interpolation: str = "linear", unit: str | None = None,
                  sample_time: float | None = None):
-        tt = np.asarray(time, dtype=float).ravel()
-        vv = np.asarray(values, dtype=float)
+        tt = np.asarray(check_parameter(self, "time", time, shape=None)).ravel()
+        vv = np.asarray(check_parameter(self, "values", values, shape=None))
         if vv.ndim == 1:
             vv = vv[:, None]
         if vv.ndim != 2 or vv.shape[0] != tt.size:
@@ -87,9 +89,8 @@ class FromArray(Block):
         self.linear = interpolation == "linear"
         self.set_ports(outputs=[Port("y", vv.shape[1], unit, "tabulated signal")])
         if sample_time is not None:
-            if not sample_time > 0:
-                raise BlockError(f"FromArray: sample_time = {sample_time!r} must be > 0 s")
-            self.sample_time, self.offset = float(sample_time), float(tt[0])
+            sample_time = check_parameter(self, "sample_time", sample_time, unit="s", low=0.0, low_open=True)
+            self.sample_time, self.offset = sample_time, float(tt[0])
 
     def compute_outputs(self, t, x, u):
         tt = self.time

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from math import cos, sin
 
-from ..core import Block, Parameter, Port
+from ..core import Block, Parameter, Port, check_parameter
 from ..units import POSE, VELOCITY
 
 __all__ = ["TrackingLaw"]
@@ -26,7 +26,7 @@ class TrackingLaw(Block):
     outputs = (Port("U", 2, VELOCITY, "commanded velocities [v, w]"),)
 
     def __init__(self, kx: float = 2.0, ky: float = 5.0, kth: float = 2.0):
-        self.kx, self.ky, self.kth = float(kx), float(ky), float(kth)
+        self.kx, self.ky, self.kth = (check_parameter(self, k, v) for k, v in (("kx", kx), ("ky", ky), ("kth", kth)))
 
     def compute_outputs(self, t, x, u):
         (xr, yr, thr), (vr, wr), (xq, yq, th) = u

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from math import cos, sin
 
-from ..core import Block, Parameter, Port
+from ..core import Block, Parameter, Port, check_parameter
 from ..units import ACCELERATION, POSE, VELOCITY
 
 __all__ = ["Circle", "ParametricPath", "Sinusoid", "FigureEight"]
@@ -23,8 +23,9 @@ class Circle(Block):
                Port("U", 2, VELOCITY, "feed-forward velocities [v, w]", depends_on=()))
 
     def __init__(self, radius: float = 1.0, omega: float = 1.0, center=(0.0, 0.0), phase: float = 0.0):
-        self.radius, self.omega, self.phase = float(radius), float(omega), float(phase)
-        self.cx, self.cy = (float(c) for c in center)
+        self.radius, self.omega, self.phase = (check_parameter(self, k, v) for k, v in (
+            ("radius", radius), ("omega", omega), ("phase", phase)))
+        self.cx, self.cy = (float(c) for c in check_parameter(self, "center", center, size=2))
         self._U = [self.radius * abs(self.omega), self.omega]
 
     def compute_outputs(self, t, x, u):
@@ -68,7 +69,8 @@ class Sinusoid(ParametricPath):
     vx = Parameter(2.0, "m/s", low=0.0, low_open=True)
 
     def __init__(self, x0: float = -6.0, vx: float = 2.0, amplitude: float = 2.0, omega: float = 1.0):
-        self.x0, self.vx, self.a, self.w = float(x0), float(vx), float(amplitude), float(omega)
+        self.x0, self.vx, self.a, self.w = (check_parameter(self, k, v) for k, v in (
+            ("x0", x0), ("vx", vx), ("amplitude", amplitude), ("omega", omega)))
 
     def path(self, t):
         a, w = self.a, self.w
@@ -82,7 +84,7 @@ class FigureEight(ParametricPath):
     period = Parameter(50.0, "s", low=0.0, low_open=True)
 
     def __init__(self, a: float = 1.5, b: float = 0.5, period: float = 50.0):
-        self.a, self.b, self.period = float(a), float(b), float(period)
+        self.a, self.b, self.period = (check_parameter(self, k, v) for k, v in (("a", a), ("b", b), ("period", period)))
         self.w = 2.0 * math.pi / self.period
 
     def path(self, t):

@@ -5,7 +5,7 @@ from __future__ import annotations
 from math import cos, sin
 
 
-from ..core import Block, Parameter, Port, as_vector
+from ..core import Block, Parameter, Port, as_vector, check_parameter
 from ..units import POSE, VELOCITY
 
 __all__ = ["Unicycle"]
@@ -25,8 +25,8 @@ class Unicycle(Block):
     outputs_are_states = True
 
     def __init__(self, q0=(0.0, 0.0, 0.0), d: float = 0.0):
-        self.d = float(d)
-        self.q0 = as_vector(q0, 3, "Unicycle: q0")
+        self.d = check_parameter(self, "d", d)
+        self.q0 = as_vector(check_parameter(self, "q0", q0, shape=None), 3, "Unicycle: q0")
 
     def initial_state(self):
         return self.q0.copy()

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from math import cos, sin
 
-from ...core import Block, Parameter, Port, as_vector
+from ...core import Block, Parameter, Port, as_vector, check_parameter
 
 __all__ = ["SinusoidalTorque", "ParametricUncertainty"]
 
@@ -22,7 +22,7 @@ class SinusoidalTorque(Block):
     outputs = (Port("tau_d", 2, "N.m", "disturbance torques [left, right] (2.40)", depends_on=()),)
 
     def __init__(self, amplitude: float = 0.1, omega: float = 2.0, unit: str = "N.m"):
-        self.amplitude, self.omega = float(amplitude), float(omega)
+        self.amplitude, self.omega = check_parameter(self, "amplitude", amplitude), check_parameter(self, "omega", omega)
         if unit != "N.m":
             self.set_ports(outputs=[Port("tau_d", 2, unit, "disturbance (2.40)", depends_on=())])
 
@@ -42,9 +42,10 @@ class ParametricUncertainty(Block):
                     "Delta_H [11, 12, 21, 22] (2.41)", depends_on=()),)
 
     def __init__(self, amplitudes=(0.2, 0.1, 0.2, 0.3), omega: float = 1.0, scale: float = 1.0):
-        a = as_vector(amplitudes, 4, "ParametricUncertainty: amplitudes")
-        self.a = [float(v) * float(scale) for v in a]
-        self.omega = float(omega)
+        a = as_vector(check_parameter(self, "amplitudes", amplitudes, shape=None), 4, "ParametricUncertainty: amplitudes")
+        scale = check_parameter(self, "scale", scale)
+        self.a = [float(v) * scale for v in a]
+        self.omega = check_parameter(self, "omega", omega)
 
     def compute_outputs(self, t, x, u):
         s, c = sin(self.omega * t), cos(self.omega * t)

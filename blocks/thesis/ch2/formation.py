@@ -57,7 +57,7 @@ from __future__ import annotations
 
 from math import cos, sin
 
-from ...core import Block, Parameter, Port
+from ...core import Block, Parameter, Port, check_parameter
 from ...units import ACCELERATION, POSE, VELOCITY
 
 __all__ = ["FormationError", "lyapunov_v1"]
@@ -98,10 +98,10 @@ class FormationError(Block):
 
     def __init__(self, L_d: float = 1.0, psi_d: float = 4.18879, k1: float = 10.0, k2: float = 2.0,
                  k3: float = 5.0, d: float = 0.1, d_leader: float | None = None, theta_d0: float = 0.0):
-        self.L_d, self.psi_d = float(L_d), float(psi_d)
-        self.k1, self.k2, self.k3, self.d = float(k1), float(k2), float(k3), float(d)
-        self.d_leader = self.d if d_leader is None else float(d_leader)
-        self.theta_d0 = float(theta_d0)
+        self.L_d, self.psi_d, self.k1, self.k2, self.k3, self.d = (check_parameter(self, k, v) for k, v in (
+            ("L_d", L_d), ("psi_d", psi_d), ("k1", k1), ("k2", k2), ("k3", k3), ("d", d)))
+        self.d_leader = self.d if d_leader is None else check_parameter(self, "d_leader", d_leader)
+        self.theta_d0 = check_parameter(self, "theta_d0", theta_d0)
 
     def initial_state(self):
         return [self.theta_d0]

@@ -53,7 +53,7 @@ from math import tanh
 
 import numpy as np
 
-from ...core import Block, BlockError, Parameter, Port, as_vector
+from ...core import Block, BlockError, Parameter, Port, as_vector, check_parameter
 from ...operators.fractional import SOERealization
 from ...operators.fuzzy import FuzzyGainScheduler
 from ...robots.dynamics import RobotParameters
@@ -118,6 +118,13 @@ class IntegralSlidingTorque(Block):
         if switching not in ("sign", "tanh", "fuzzy"):
             raise BlockError(f"IntegralSlidingTorque: switching must be 'sign', 'tanh' or 'fuzzy', "
                              f"got {switching!r}")
+        for name, v in (("alpha", alpha), ("lam", lam), ("m", m), ("I", I), ("R", R), ("r", r), ("d", d),
+                        ("soe_t_min", soe_t_min), ("soe_t_max", soe_t_max), ("soe_tol", soe_tol), ("s_fast", s_fast)):
+            check_parameter(self, name, v)
+        for name, v in (("K", K), ("boundary_layer", boundary_layer), ("fuzzy_s_max", fuzzy_s_max),
+                        ("fuzzy_peak", fuzzy_peak)):
+            if v is not None:
+                check_parameter(self, name, v, shape=None)
         self.alpha, self.lam, self.switching = float(alpha), float(lam), switching
         self.K = [float(k) for k in as_vector(K, 2, "IntegralSlidingTorque: K")]
         self.phi = [float(p) for p in as_vector(boundary_layer, 2, "IntegralSlidingTorque: boundary_layer")]

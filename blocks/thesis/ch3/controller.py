@@ -41,7 +41,7 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
 from . import laws as cl
-from ...core import Block, BlockError, Port
+from ...core import Block, BlockError, Port, check_parameter
 from ...operators.fractional import fractional_operator
 from .signals import network_signal
 from .topology import CommunicationGraph
@@ -81,11 +81,14 @@ class FormationController(Block):
             graph.check_spanning_tree()
         except ValueError as exc:
             raise BlockError(f"FormationController ({law}): {exc}") from None
-        if not (np.isfinite(sample_time) and sample_time > 0):
-            raise BlockError(f"FormationController: sample_time = {sample_time!r} must be > 0")
-        self.graph, self.law, self.sample_time = graph, law, float(sample_time)
+        sample_time = check_parameter(self, "sample_time", sample_time, unit="s", low=0.0, low_open=True)
+        for name, v in (("kp", kp), ("kv", kv), ("lam", lam), ("k", k), ("alpha1", alpha1), ("alpha2", alpha2),
+                        ("beta1", beta1), ("beta2", beta2), ("alpha", alpha), ("gamma", gamma), ("bound0", bound0),
+                        ("factor", factor), ("eps", eps), ("boundary_layer", boundary_layer)):
+            check_parameter(self, name, v)
+        self.graph, self.law, self.sample_time = graph, law, sample_time
         self.N = N = graph.n_followers
-        self.f = network_signal("offsets", offsets, N)
+        self.f = network_signal("offsets", check_parameter(self, "offsets", offsets, shape=None), N)
         self.gains = dict(kp=kp, kv=kv, lam=lam, k=k, alpha1=alpha1, alpha2=alpha2, beta1=beta1,
                           beta2=beta2, alpha=alpha, gamma=gamma, eps=eps, boundary_layer=boundary_layer,
                           switching=switching, coupling=coupling, factor=factor)

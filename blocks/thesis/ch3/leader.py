@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...core import Block, Port
+from ...core import Block, Port, check_parameter
 
 __all__ = ["Leader"]
 
@@ -21,8 +21,8 @@ class Leader(Block):
                Port("u", 2, "m/s2", depends_on=()))
 
     def __init__(self, z0=(0.25, 0.0), vx: float = 0.25, ay: float = 0.05, w: float = 0.25 * np.pi):
-        self.z0 = np.asarray(z0, dtype=float).reshape(2)
-        self.vx, self.ay, self.w = float(vx), float(ay), float(w)
+        self.z0 = check_parameter(self, "z0", z0, size=2)
+        self.vx, self.ay, self.w = (check_parameter(self, k, v) for k, v in (("vx", vx), ("ay", ay), ("w", w)))
 
     def compute_outputs(self, t, x, u):
         s, c = np.sin(self.w * t), np.cos(self.w * t)

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...core import Block, Port
+from ...core import Block, Port, check_parameter
 from ...robots.dynamics import RobotParameters
 from .signals import network_signal, robot_count
 
@@ -38,11 +38,13 @@ class DynamicRobots(Block):
     """
 
     def __init__(self, n: int, z0, theta0=0.0, params: RobotParameters | None = None, body0=None):
-        self.n = robot_count(n)
+        self.n = robot_count(check_parameter(self, "n", n, integer=True, low=1))
         self.p = params or RobotParameters()
-        self.z0 = network_signal("z0", z0, self.n)
-        self.theta0 = np.broadcast_to(np.asarray(theta0, float), (self.n,)).copy()
-        self.U0 = np.zeros((self.n, 2)) if body0 is None else network_signal("body0", body0, self.n)
+        self.z0 = network_signal("z0", check_parameter(self, "z0", z0, shape=None), self.n)
+        self.theta0 = np.broadcast_to(np.asarray(check_parameter(self, "theta0", theta0, shape=None), float),
+                                      (self.n,)).copy()
+        self.U0 = (np.zeros((self.n, 2)) if body0 is None
+                   else network_signal("body0", check_parameter(self, "body0", body0, shape=None), self.n))
         self.n_states = 5 * self.n
         N = self.n
         self.set_ports(
@@ -96,7 +98,7 @@ class InputTransformation(Block):
     """
 
     def __init__(self, n: int, params: RobotParameters | None = None):
-        self.n = robot_count(n)
+        self.n = robot_count(check_parameter(self, "n", n, integer=True, low=1))
         self.p = params or RobotParameters()
         N = self.n
         self.set_ports(inputs=[Port("u", 2 * N, "m/s2", "desired head accelerations"),
@@ -125,9 +127,10 @@ class DoubleIntegrators(Block):
     """(3.9) for N robots: state ``[z (2N), v (2N)]``; inputs ``u``, ``delta`` (2N each)."""
 
     def __init__(self, n: int, z0, v0=None):
-        self.n = robot_count(n)
-        self.z0 = network_signal("z0", z0, self.n)
-        self.v0 = np.zeros((self.n, 2)) if v0 is None else network_signal("v0", v0, self.n)
+        self.n = robot_count(check_parameter(self, "n", n, integer=True, low=1))
+        self.z0 = network_signal("z0", check_parameter(self, "z0", z0, shape=None), self.n)
+        self.v0 = (np.zeros((self.n, 2)) if v0 is None
+                   else network_signal("v0", check_parameter(self, "v0", v0, shape=None), self.n))
         self.n_states = 4 * self.n
         N = self.n
         self.set_ports(inputs=[Port("u", 2 * N, "m/s2", "head accelerations"),

@@ -30,11 +30,10 @@ reachable as ``block.controller`` after the first hit.
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
-from ...core import Block, BlockError, Parameter, Port
+from ...core import Block, BlockError, Parameter, ParameterError, Port, check_parameter
 from .dpsm import DiscretePredictiveSlidingMode
 from .dsm import DiscreteSlidingMode
 from .error_model import formation_error
@@ -53,11 +52,9 @@ class _FormationController(Block):
     def __init__(self, L_d, psi_d, Ts=DEFAULT_TS, *, use_dU=True, reverse=False, C=None,
                  q_s=None, eps=None, v_ref=None, w_ref=None, relinearise=True,
                  discretisation="euler"):
-        self.sample_time = float(Ts)
-        self.L_d = float(L_d)
-        self.psi_d = float(psi_d)
-        if not math.isfinite(self.psi_d):
-            raise BlockError(f"{type(self).__name__}: psi_d = {psi_d!r} must be finite")
+        self.sample_time = check_parameter(self, "sample_time", Ts)
+        self.L_d = check_parameter(self, "L_d", L_d)
+        self.psi_d = check_parameter(self, "psi_d", psi_d, unit="rad")
         self.use_dU, self.reverse = bool(use_dU), bool(reverse)
         g = THESIS_GAINS
         self._common = dict(
@@ -81,9 +78,16 @@ class _FormationController(Block):
             Port("E_f", 1, None, "formation error index (4.30), m2 + rad2"),
         ])
         self.controller = None
-        # Build once now so that bad gains fail at construction, not mid-run.
-        self._make(1.0 if v_ref is None else v_ref, 0.0 if w_ref is None else w_ref)
+        # Build once now so that bad gains fail at construction, not mid-run (naming the block).
+        self._probe(1.0 if v_ref is None else v_ref, 0.0 if w_ref is None else w_ref)
         self.controller = None
+
+    def _probe(self, v_ref, w_ref):
+        """The controller at (v_ref, w_ref); the laws' ValueError (naming the gain) as a ParameterError."""
+        try:
+            return self._make(v_ref, w_ref)
+        except ValueError as exc:
+            raise ParameterError(f"{self.describe()}: {exc}") from None
 
     def _make(self, v_ref, w_ref):  # pragma: no cover - overridden
         raise NotImplementedError
@@ -121,9 +125,9 @@ class DSMFormation(_FormationController):
     """
 
     def __init__(self, L_d, psi_d, Ts=DEFAULT_TS, *, u_min=None, u_max=None, **kw):
-        self.u_max = None if u_max is None else np.asarray(u_max, dtype=float)
+        self.u_max = None if u_max is None else check_parameter(self, "u_max", u_max, shape=None)
         self.u_min = (None if u_min is None and u_max is None else
-                      -self.u_max if u_min is None else np.asarray(u_min, dtype=float))
+                      -self.u_max if u_min is None else check_parameter(self, "u_min", u_min, shape=None))
         if self.u_max is None and self.u_min is not None:
             raise BlockError("DSMFormation: u_min needs u_max")
         if self.u_max is not None and not np.all(self.u_min < self.u_max):
@@ -162,7 +166,7 @@ class DPSMFormation(_FormationController):
                           u_min=u_min, u_max=u_max, equivalent=equivalent, solver=solver,
                           qp_settings=qp_settings)
         super().__init__(L_d, psi_d, Ts, **kw)
-        probe = self._make(1.0, 0.0)
+        probe = self._probe(1.0, 0.0)
         self.u_min, self.u_max = probe.u_min.copy(), probe.u_max.copy()
 
     def _make(self, v_ref, w_ref):

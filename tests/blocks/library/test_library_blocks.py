@@ -35,7 +35,7 @@ def test_from_array_linear_and_hold():
     (([0, 1], [[1], [2], [3]]), "do not match 2 time points"),
     (([1, 0], [1, 2]), "non-decreasing"),
     (([0, 1], [1, 2], "cubic"), "interpolation 'cubic'"),
-    (([0, 1], [1, 2], "hold", None, -0.1), "sample_time = -0.1 must be > 0 s"),
+    (([0, 1], [1, 2], "hold", None, -0.1), "FromArray: parameter sample_time = -0.1 must be > 0.0 s"),
 ])
 def test_from_array_errors(args, message):
     with pytest.raises(BlockError, match=message):
@@ -64,7 +64,7 @@ def test_arithmetic_by_hand():
     (lambda: Delay(0.1, n=0), "n = 0"),
     (lambda: ZeroOrderHold(0.0), "sample_time = 0.0 must be > 0.0 s"),
     (lambda: Unicycle(d=-0.1), "Unicycle: parameter d = -0.1 must be >= 0.0 m"),
-    (lambda: Circle(radius=-1), "radius = -1.0 must be > 0.0 m"),
+    (lambda: Circle(radius=-1), "Circle: parameter radius = -1 must be > 0.0 m"),
 ])
 def test_construction_errors(make, message):
     with pytest.raises(BlockError, match=message):

@@ -37,8 +37,8 @@ def test_same_seed_same_run_whatever_the_step_size():
 @pytest.mark.parametrize("kw, message", [
     (dict(low=1.0, high=0.0), r"UniformNoise: high \[0.0\] must be >= low \[1.0\]"),
     (dict(size=0), r"UniformNoise: size 0 must be an integer >= 1"),
-    (dict(sample_time=0.0), r"UniformNoise: sample_time 0.0 must be a positive number"),
-    (dict(low=float("nan")), r"UniformNoise: low \[nan\] and high \[1.0\] must be finite"),
+    (dict(sample_time=0.0), r"UniformNoise: parameter sample_time = 0.0 must be > 0.0 s"),
+    (dict(low=float("nan")), r"UniformNoise: parameter low = nan must be finite"),
     (dict(low=[0.0, 0.0], size=3), r"UniformNoise: low: expected 3 values, got 2"),
 ])
 def test_bad_parameters_are_refused_by_name(kw, message):
