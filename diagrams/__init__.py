@@ -5,6 +5,7 @@ from .graph import Diagram
 from .engine import compile_diagram, simulate
 from .results import Result
 from . import metrics
+from .testing import simulate_block
 
 __all__ = ["AlgebraicLoopError", "Diagram", "DiagramError", "Result", "SimulationError",
-           "compile_diagram", "metrics", "simulate"]
+           "compile_diagram", "metrics", "simulate", "simulate_block"]
