@@ -143,7 +143,27 @@ def test_soe_matches_full_memory_product_rule(alpha, definition):
     full = ProductRule(alpha, h, definition).run(f)
     fast = FastProductRule(alpha, h, definition, t_max=n * h).run(f)
     scale = max(1.0, np.max(np.abs(full[1:])))
-    assert np.max(np.abs(fast[1:] - full[1:])) < 1e-9 * scale
+    assert np.max(np.abs(fast[1:] - full[1:])) < 1e-11 * scale
+
+
+def test_soe_matches_full_memory_rule_to_1e_11_over_1e5_steps():
+    """The README's figure: Caputo D^0.78 sin t, h = 1 ms, 1e5 steps, 46 exponentials (measured 4.1e-12).
+
+    The full-memory L1 rule is a causal convolution of its weights with the differences of f: computed
+    here by FFT (the step-by-step ProductRule takes minutes at 1e5 steps), tied to ProductRule on 2000 steps."""
+    from scipy.signal import fftconvolve
+    from blocks.operators.fractional import _l1_weights
+
+    h, n = 1e-3, 100000
+    t = np.arange(n + 1) * h
+    f = np.sin(t)
+    rule = ProductRule(0.78, h, "caputo")
+    full = rule._scale * fftconvolve(_l1_weights(1 - 0.78, n)[:n], np.diff(f))[:n]
+    assert np.max(np.abs(full[:2000] - rule.run(f[:2001])[1:])) < 1e-14
+    fast_op = FastProductRule(0.78, h, "caputo", t_max=n * h)
+    fast = fast_op.run(f)[1:]
+    assert len(fast_op.kernel) == 46
+    assert np.max(np.abs(fast - full)) < 1e-11 * max(1.0, np.max(np.abs(full)))
 
 
 def modal_response(real, phase, t, definition):
