@@ -22,6 +22,10 @@ A block declares, before any simulation:
   - ``output_derivative_order``: up to which order :meth:`Block.output_derivatives`
     gives its outputs' time derivatives (FMI ``maxOutputDerivativeOrder``); from
     1 on, the linear extrapolation of its outputs uses the first.
+  - ``can_vary_step``: :meth:`Block.do_step` takes a step ``h`` other than its
+    ``sample_time`` (FMI ``canHandleVariableCommunicationStepSize``); a run whose
+    end is off the master's grid shortens the last step to end there, and refuses
+    a block without it.
 
 Calling convention (what the master relies on; keep it for speed):
 
@@ -169,6 +173,8 @@ class Block:
         Co-simulation: True when :meth:`get_state`/:meth:`set_state`/:meth:`free_state` work.
     output_derivative_order : int
         Co-simulation: the highest order :meth:`output_derivatives` gives (0 for none).
+    can_vary_step : bool
+        Co-simulation: True when :meth:`do_step` takes a shorter step than ``sample_time``.
     """
 
     inputs: tuple[Port, ...] = ()
@@ -187,6 +193,7 @@ class Block:
     accepts_input_slopes: bool = False
     can_roll_back: bool = False
     output_derivative_order: int = 0
+    can_vary_step: bool = False
     name: str | None = None
 
     def __init_subclass__(cls, **kw):

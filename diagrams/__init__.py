@@ -1,10 +1,10 @@
 """Diagrams: wiring blocks, the master scheduler, results, the thesis scenarios and their sweeps."""
 
-from .errors import AlgebraicLoopError, DiagramError, SimulationError
+from .errors import AlgebraicLoopError, AlgebraicLoopWarning, BlockContractError, DiagramError, SimulationError
 from .graph import Diagram
 from .engine import compile_diagram, simulate
 from .results import Result
 from . import metrics
 
-__all__ = ["AlgebraicLoopError", "Diagram", "DiagramError", "Result", "SimulationError",
-           "compile_diagram", "metrics", "simulate"]
+__all__ = ["AlgebraicLoopError", "AlgebraicLoopWarning", "BlockContractError", "Diagram", "DiagramError", "Result",
+           "SimulationError", "compile_diagram", "metrics", "simulate"]

@@ -4,10 +4,12 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from blocks.errors import BlockError
+
 if TYPE_CHECKING:
     from .results import Result
 
-__all__ = ["DiagramError", "AlgebraicLoopError", "SimulationError"]
+__all__ = ["DiagramError", "AlgebraicLoopError", "AlgebraicLoopWarning", "BlockContractError", "SimulationError"]
 
 
 class DiagramError(ValueError):
@@ -20,6 +22,16 @@ class AlgebraicLoopError(DiagramError):
     def __init__(self, message, blocks=()):
         super().__init__(message)
         self.blocks = tuple(blocks)
+
+
+class AlgebraicLoopWarning(UserWarning):
+    """A diagram has an algebraic loop, solved by iteration at every evaluation (slow); the message
+    names the loop and the blocks whose declarations (``depends_on=()``) would cut it."""
+
+
+class BlockContractError(BlockError):
+    """A block returned what its declaration does not allow (found at its first evaluation in a run);
+    the message names the block, the method, the port and the expected and given sizes."""
 
 
 class SimulationError(RuntimeError):

@@ -28,7 +28,11 @@ import numpy as np
 
 from .loops import LoopSolver
 
-__all__ = ["generate", "hit_test"]
+__all__ = ["generate", "hit_test", "END"]
+
+#: The ``k`` of the end point ``t_end`` after a shortened last master step: no sample hit there,
+#: but the co-simulation blocks, whose last step ended there, give their outputs at it.
+END = -2
 
 
 def hit_test(period: int, offset: int) -> str:
@@ -66,7 +70,8 @@ class _Emitter:
         return "x" if (a, c) == (0, self.c.n_states) else f"x[{a}:{c}]"
 
     def hit(self, b):
-        return hit_test(*self.c.timing[b])
+        test = hit_test(*self.c.timing[b])
+        return f"{test} or k == {END}" if self.c.blocks[b].cosim else test
 
     # -- one emitter per kind of node ----------------------------------------------------------
     def block_node(self, b, in_stage):
@@ -75,7 +80,7 @@ class _Emitter:
         self.ns[f"out{i}"] = blk.compute_outputs
         if not blk.outputs:
             return []
-        if blk.sample_time is not None:
+        if b in self.c.timing:
             return self.sampled_node(b, in_stage)
         if blk.n_states and blk.outputs_are_states and len(blk.outputs) == 1:
             return [f"{self.outs_of(b)}= {self.xs(b)},"]
@@ -97,7 +102,7 @@ class _Emitter:
         without its inputs, ahead of them."""
         blk, i = self.c.blocks[b], self.idx[b]
         picks = [(self.sig(b, p.name), j) for j, p in enumerate(blk.outputs) if p.name in self.c.pre[b]]
-        if blk.sample_time is not None:
+        if b in self.c.timing:
             lines = []
             if not in_stage:
                 xd = f"XD[{i}]" if blk.n_dstates else "None"
@@ -173,7 +178,7 @@ class _Emitter:
         todo = [c.connections[(b, p.name)][0] for b in targets for p in c.blocks[b].inputs]
         while todo:
             b = todo.pop()
-            if b in needed or c.blocks[b].sample_time is not None:
+            if b in needed or b in c.timing:
                 continue
             needed.add(b)
             todo.extend(c.connections[(b, p.name)][0] for p in c.blocks[b].inputs)

@@ -14,15 +14,18 @@ step functions (``major``, ``stage``, ``rk4_step``, ``cs_inputs<j>``, ``probe``)
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
 from blocks.core import Block
 
-from ..errors import AlgebraicLoopError, DiagramError
+from ..errors import AlgebraicLoopError, AlgebraicLoopWarning, DiagramError
 from ..graph import Diagram, flatten, sccs
 from .codegen import generate
+from . import firstcheck
+from .loops import LoopSolver
 from .cosim import COUPLINGS, EXTRAPOLATIONS, Coupling
 
 __all__ = ["Compiled", "compile_diagram", "ARRAY_MODE_STATES"]
@@ -78,10 +81,24 @@ class Compiled:
         missing = [f"{b}.{p.name}" for b, blk in self.blocks.items() for p in blk.inputs
                    if (b, p.name) not in self.connections]
         if missing:
-            raise DiagramError(f"input{'s' if len(missing) > 1 else ''} not connected: {', '.join(missing)}")
+            how = " ".join(self._how_to_feed(*m.split(".", 1)) for m in missing)
+            raise DiagramError(f"input{'s' if len(missing) > 1 else ''} not connected: {', '.join(missing)}. {how}")
         for b, blk in self.blocks.items():
             if blk.n_states and blk.sample_time is not None:
                 raise DiagramError(f"{blk.describe()}: a block has either continuous states or a sample time")
+
+    def _how_to_feed(self, b, port) -> str:
+        """An unconnected input: its size, unit and description, and the lines that would feed it."""
+        blk = self.blocks[b]
+        p = blk.input_port(port)
+        value = "0.0" if p.size == 1 else "[" + ", ".join(["0.0"] * p.size) + "]"
+        unit = f', unit="{p.unit}"' if p.unit is not None else ""
+        where, inner = (f"in subsystem {b.rsplit('/', 1)[0]!r}, ", b.rsplit("/", 1)[1]) if "/" in b else ("", b)
+        src = f"{inner}_{port}".replace(".", "_")
+        about = f', "{p.description}"' if p.description else ""
+        return (f"Input '{b}.{port}' of {blk.describe()} (size {p.size}, "
+                f"{'unit ' + repr(p.unit) if p.unit is not None else 'no unit'}{about}): feed it, {where}e.g. "
+                f'd.add("{src}", Constant({value}{unit})); d.connect("{src}.y", "{inner}.{port}").')
 
     def _layout(self):
         self.signals: list[Signal] = []
@@ -98,13 +115,16 @@ class Compiled:
                 n += blk.n_states
         self.n_states = n
         self.array_mode = n > ARRAY_MODE_STATES
-        self.sampled = [b for b, blk in self.blocks.items() if blk.sample_time is not None]
+        # a co-simulation block with no step size of its own steps with the master's dt
+        self.period = {b: self.dt if blk.sample_time is None else blk.sample_time
+                       for b, blk in self.blocks.items() if blk.sample_time is not None or blk.cosim}
+        self.sampled = list(self.period)
         self.timing = {}
         for b in self.sampled:
             blk = self.blocks[b]
-            if not blk.sample_time > 0:
+            if not self.period[b] > 0:
                 raise DiagramError(f"{blk.describe()}: sample time {blk.sample_time!r} must be > 0")
-            self.timing[b] = (_steps(blk.sample_time, self.dt, f"sample time of block {b!r}"),
+            self.timing[b] = (_steps(self.period[b], self.dt, f"sample time of block {b!r}"),
                               _steps(blk.offset, self.dt, f"offset of block {b!r}"))
         self.cosim_blocks = [b for b in self.sampled if self.blocks[b].cosim]
         self.hybrid = [b for b, blk in self.blocks.items() if blk.hybrid]
@@ -133,35 +153,66 @@ class Compiled:
             comp = sorted(comp, key=nodes.index)
             loop = len(comp) > 1 or comp[0] in edges[comp[0]]
             if loop:
-                bad = [b for b in comp if self.blocks[b].sample_time is not None]
+                bad = [b for b in comp if b in self.timing]
                 if bad:
                     raise AlgebraicLoopError(
                         f"algebraic loop through blocks {comp} includes the sampled block(s) {bad}: "
                         "break the loop with a Delay or a block without direct feedthrough", comp)
             self.components.append((comp, loop))
         self.order = [b for comp, _ in self.components for b in comp if b in self.blocks]
+        loops = [comp for comp, loop in self.components if loop]
+        if loops:
+            warnings.warn("; ".join(self._loop_advice(comp) for comp in loops), AlgebraicLoopWarning, stacklevel=4)
+
+    def _loop_advice(self, comp) -> str:
+        """What to say of an algebraic loop: its blocks, and those whose declarations would cut it."""
+        names = [b if isinstance(b, str) else b[1] for b in comp]
+        inside, cuts = set(names), []
+        for b in dict.fromkeys(names):
+            blk = self.blocks[b]
+            fed = {p.name for p in blk.inputs if self.connections[(b, p.name)][0] in inside}
+            outs = [o.name for o in blk.outputs if fed & set(blk.output_dependencies(o.name))]
+            if blk.n_states and outs:
+                cuts.append(f"{blk.describe()} has continuous states but declares its output(s) {outs} as "
+                            "depending on its inputs")
+        advice = ("; ".join(cuts) + ": if such an output depends on the states only, declare it "
+                  "Port(..., depends_on=()) to cut the loop") if cuts else (
+            "none of its blocks has continuous states whose declaration would cut it: break it with a "
+            "Delay or a block without direct feedthrough if it is not meant")
+        return (f"algebraic loop through blocks {list(dict.fromkeys(names))}: it is solved by iteration at "
+                f"every evaluation (slow); {advice}")
 
     # -- code generation -------------------------------------------------------------
     def _generate(self):
         """The step functions (:mod:`diagrams.engine.codegen`), and the coupling they call."""
         self.source, ns = generate(self)
+        self.ns = ns
+        self.checks = firstcheck.checks(ns, list(self.blocks.values()))
         self.major, self.stage = ns["major"], ns["stage"]
         self.rk4_step = ns.get("rk4_step")
+        self.loop_solvers = [v for v in ns.values() if isinstance(v, LoopSolver)]
         self.probe = ns.get("probe")
         if self.cosim_blocks:
             ns["COSIM"] = self.cosim = Coupling(self, [ns[f"cs_inputs{j}"] for j in range(len(self.cosim_blocks))])
 
     # -- run-time helpers --------------------------------------------------------------
-    def reset(self, t0: float):
-        """Initial state vector; discrete states and held outputs reset; blocks started."""
+    def reset(self, t0: float, t_end: float | None = None):
+        """Initial state vector; discrete states and held outputs reset; blocks started; the first
+        evaluation of every block checked (:mod:`diagrams.engine.firstcheck`). With ``t_end`` (a
+        run whose last master step is shortened to end there) co-simulation steps end there too."""
         for b, blk in self.blocks.items():
             blk.start(t0)
+        firstcheck.arm(self.ns, self.checks)
+        for solver in self.loop_solvers:
+            solver.fresh = True
         if self.cosim_blocks:
-            self.cosim.reset()
+            self.cosim.reset(t_end)
         idx = {b: i for i, b in enumerate(self.blocks)}
         for b in self.sampled:
             blk = self.blocks[b]
-            self.XD[idx[b]] = list(map(float, blk.initial_state())) if blk.n_dstates else None
+            self.XD[idx[b]] = list(map(float, firstcheck.check_vector(
+                blk, "initial_state", blk.initial_state(), blk.n_dstates, "discrete states"))) \
+                if blk.n_dstates else None
             self.H[idx[b]] = tuple([0.0] * p.size for p in blk.outputs)  # held until the first hit
         x = []
         for b, (a, c) in self.state_slice.items():

@@ -29,12 +29,23 @@ communication step up to N times: every block is rolled back to ``t`` and steps
 again with the inputs' end values taken from the outputs the last pass reached
 at ``t + h``, until those change by at most ``cosim_tolerance``: a fixed-point
 (waveform) iteration that makes the coupling implicit (trapezoidal).
+
+A block's communication step ``h`` is its ``sample_time``, or the master's ``dt`` if it has none;
+in a run whose last master step is shortened to end at ``t_end``, a step that would pass
+``t_end`` ends there (the master checked the block ``can_vary_step``). A slope that is not finite
+(an FMU's output derivatives, or what was extrapolated, at the first step say) is not passed on:
+that input is held over that step, and the log says so (warning, once per run and block).
 """
 
 from __future__ import annotations
 
+import logging
+from math import isfinite
+
 from ..errors import DiagramError
 from ..graph import sccs
+
+log = logging.getLogger(__name__)
 
 __all__ = ["Coupling", "COUPLINGS", "EXTRAPOLATIONS"]
 
@@ -65,8 +76,10 @@ class Coupling:
         self.plan = []
         for b in order:
             blk = compiled.blocks[b]
-            self.plan.append((b, blk, slot[b], compiled.timing[b], funcs[b], blk.accepts_input_slopes))
+            self.plan.append((b, blk, slot[b], compiled.timing[b], funcs[b], blk.accepts_input_slopes,
+                              compiled.period[b]))
         self.previous: dict[str, tuple] = {}
+        self.t_end, self.warned = None, set()
 
     @staticmethod
     def _order(compiled, names):
@@ -83,12 +96,19 @@ class Coupling:
                 if s in cs:
                     if s != b:
                         edges[s].append(b)
-                elif compiled.blocks[s].sample_time is None:
+                elif s not in compiled.timing:
                     todo.extend(compiled.connections[(s, p.name)][0] for p in compiled.blocks[s].inputs)
         return [b for comp in sccs(list(names), edges)[::-1] for b in sorted(comp, key=list(names).index)]
 
-    def reset(self):
+    def reset(self, t_end=None):
+        """A new run; ``t_end``: where it ends after a shortened last master step (else None)."""
         self.previous.clear()
+        self.t_end, self.warned = t_end, set()
+
+    def _warn_once(self, key, message):
+        if key not in self.warned:
+            self.warned.add(key)
+            log.warning("%s (said once per run)", message)
 
     def _inputs(self, fn, t, x, values):
         """The inputs ``fn`` gives with the held outputs of some blocks replaced by ``values``."""
@@ -104,8 +124,10 @@ class Coupling:
 
     def __call__(self, t, k, x):
         linear = self.extrapolation == "linear"
-        due = [e for e in self.plan if k >= e[3][1] and (k - e[3][1]) % e[3][0] == 0]
-        end = {e[2]: self._extrapolate(e[0], e[1], self.H[e[2]], t) for e in due} if linear else {}
+        te = self.t_end
+        due = [(b, blk, i, h if te is None or t + h <= te else te - t, fn, takes)
+               for b, blk, i, (p, o), fn, takes, h in self.plan if k >= o and (k - o) % p == 0]
+        end = {e[2]: self._extrapolate(e[0], e[1], self.H[e[2]], t, e[3]) for e in due} if linear else {}
         if self.iterations == 1 or not due:
             self._step(t, x, due, end)
             return
@@ -128,27 +150,46 @@ class Coupling:
         """Step the blocks due at ``t``; returns their outputs at ``t + h``."""
         gs, linear = self.mode == "gauss-seidel", self.extrapolation == "linear"
         reached = {}  # outputs at t + h of the blocks stepped so far (Gauss-Seidel)
-        for n, (b, blk, i, _, inputs, takes) in enumerate(due):
-            h = blk.sample_time
+        for n, (b, blk, i, h, inputs, takes) in enumerate(due):
             u = self._inputs(inputs, t, x, reached if gs else {})
             if linear and takes:
                 u0 = self._inputs(inputs, t, x, {}) if gs and reached else u
                 u1 = self._inputs(inputs, t + h, x, {**end, **reached} if gs else end)
-                blk.do_step(t, h, u0, [[(a - c) / h for a, c in zip(p1, p0)] for p1, p0 in zip(u1, u0)])
+                blk.do_step(t, h, u0, self._slopes(blk, t, h, u0, u1))
             else:
                 blk.do_step(t, h, u)
             if gs and n < len(due) - 1 or self.iterations > 1:
                 reached[i] = blk.compute_outputs(t + h, None, u if blk.feedthrough else None)
         return reached
 
-    def _extrapolate(self, b, blk, y, t):
+    def _slopes(self, blk, t, h, u0, u1):
+        """The inputs' slopes over the step; ``None`` (held) for an input whose slope is not finite."""
+        out = []
+        for p, p1, p0 in zip(blk.inputs, u1, u0):
+            s = [(a - c) / h for a, c in zip(p1, p0)]
+            if not all(map(isfinite, s)):
+                self._warn_once(("slope", blk.name, p.name), (
+                    f"{blk.describe()}: the slope of input {p.name!r} over the step from t = {t:g} s is "
+                    f"not finite ({s}); that input is held over the step"))
+                s = None
+            out.append(s)
+        return out
+
+    def _extrapolate(self, b, blk, y, t, h):
         """Outputs of ``blk`` at ``t + h`` extrapolated from ``y`` at ``t``: from the FMU's output
-        derivatives where it gives them, else from the last two values (held at the first step)."""
-        h = blk.sample_time
+        derivatives where it gives them, else from the last two values (held at the first step).
+        Non-finite derivatives are said (and stay: the slopes they make are not passed on)."""
         prev, self.previous[b] = self.previous.get(b), (t, y)
         if blk.output_derivative_order >= 1:
-            return tuple([a + h * d for a, d in zip(yp, blk.output_derivatives(p.name))]
-                         for yp, p in zip(y, blk.outputs))
+            ends = []
+            for yp, p in zip(y, blk.outputs):
+                d = blk.output_derivatives(p.name)
+                if not all(map(isfinite, d)):
+                    self._warn_once(("derivatives", b, p.name), (
+                        f"{blk.describe()}: output derivatives of {p.name!r} at t = {t:g} s are not finite "
+                        f"({list(d)}); the inputs fed from them are held over that step"))
+                ends.append([a + h * v for a, v in zip(yp, d)])
+            return tuple(ends)
         if prev is None or not t > prev[0]:
             return y
         r = h / (t - prev[0])

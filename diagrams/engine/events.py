@@ -28,6 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import SimulationError
+from .firstcheck import check_vector
 from .run import RunSpec
 
 __all__ = ["fixed_step_hybrid", "scipy_hybrid", "has_events"]
@@ -49,11 +50,17 @@ class _Hybrid:
         self.n_events = sum(blk.n_events for blk, _, _ in self.items)
         self.stepped = [j for j, (blk, _, _) in enumerate(self.items) if blk.needs_completed_step]
         self.sampling = [j for j, (blk, _, _) in enumerate(self.items) if blk.discrete_inputs]
+        self.fresh = True  # the run's first indicators are checked against the blocks' n_events
 
     def indicators(self, t, x):
         if not self.n_events:
             return _NONE
         us = self.c.probe(t, x)
+        if self.fresh:  # the same values, each block's checked once
+            zs = [check_vector(blk, "event_indicators", blk.event_indicators(t, x[a:b], u), blk.n_events,
+                               "event indicators (n_events)") for (blk, a, b), u in zip(self.items, us)]
+            self.fresh = False
+            return np.array([z for zb in zs for z in zb], dtype=float)
         return np.array([z for (blk, a, b), u in zip(self.items, us)
                          for z in blk.event_indicators(t, x[a:b], u)], dtype=float)
 
@@ -94,7 +101,8 @@ class _Hybrid:
         us = self.c.probe(t, x)
         for j in sorted(which):
             blk, a, b = self.items[j]
-            x[a:b] = blk.handle_event(t, x[a:b], us[j])
+            xe = blk.handle_event(t, x[a:b], us[j])
+            x[a:b] = check_vector(blk, "handle_event", xe, b - a, "continuous states") if b > a else xe
         return x
 
 
@@ -163,12 +171,12 @@ def _take_inputs(c, hy, t, x, sig, k1):
 
 def fixed_step_hybrid(run: RunSpec):
     """The fixed-step loop of the master, with events; returns None or ``(t, x)`` at a non-finite state."""
-    c, t0, dt, n, every, rk4 = run.compiled, run.t0, run.dt, run.n, run.every, run.rk4
+    c, t0, dt, every, rk4 = run.compiled, run.t0, run.dt, run.every, run.rk4
     hy = _Hybrid(c)
     stage = c.stage
     x = np.asarray(run.x0, dtype=float)
-    for k in range(n):
-        t, t_next = t0 + k * dt, t0 + (k + 1) * dt
+    for k in range(run.k_end):
+        t, t_next = t0 + k * dt, run.time(k + 1)
         sig, k1 = c.major(t, k, _as_state(c, x), True)
         sig, k1, x = _take_inputs(c, hy, t, x, sig, k1)
         if k % every == 0:
@@ -213,7 +221,7 @@ def scipy_hybrid(run: RunSpec):
     hits = run.hit_steps()
     x = np.asarray(run.x0, dtype=float)
     for ka, kb in zip(hits[:-1], hits[1:]):
-        ta, tb = t0 + ka * dt, t0 + kb * dt
+        ta, tb = run.time(ka), run.time(kb)
         sig, _ = c.major(ta, ka, _as_state(c, x), True)
         sig, _, x = _take_inputs(c, hy, ta, x, sig, None)
         if ka % every == 0:

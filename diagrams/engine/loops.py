@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import AlgebraicLoopError
+from .firstcheck import check_outputs
 
 __all__ = ["LoopSolver"]
 
@@ -32,6 +33,15 @@ class LoopSolver:
             self.plan.append((blk, compiled.state_slice.get(b), srcs,
                               [offsets[(b, p.name)] for p in blk.outputs]))
         self.z = np.zeros(n)
+        self.fresh = True  # the first evaluation of a run is checked (diagrams.engine.firstcheck)
+
+    def _check(self, t, x, ext):
+        """Every block of the loop evaluated once, its outputs checked against its declaration."""
+        z = self.z
+        for blk, sl, srcs, _ in self.plan:
+            u = tuple(z[a:c] if kind == "z" else ext[a] for kind, a, c in srcs)
+            check_outputs(blk, blk.compute_outputs(t, None if sl is None else x[sl[0]:sl[1]], u))
+        self.fresh = False
 
     def _evaluate(self, t, x, ext, z):
         out = np.empty(self.n)
@@ -47,6 +57,8 @@ class LoopSolver:
     def __call__(self, t, x, ext):
         from scipy.optimize import root
 
+        if self.fresh:
+            self._check(t, x, ext)
         z = self.z
         for _ in range(3):  # cheap fixed-point tries first (contractive loops)
             fz, values = self._evaluate(t, x, ext, z)

@@ -32,9 +32,10 @@ import numpy as np
 
 from blocks.core import TerminateSimulation
 
-from ..errors import DiagramError, SimulationError
+from ..errors import BlockContractError, DiagramError, SimulationError
 from ..graph import Diagram
 from ..results import Result
+from .codegen import END
 from .compile import Compiled, compile_diagram
 from .events import fixed_step_hybrid, has_events, scipy_hybrid
 from .run import RunSpec
@@ -67,9 +68,9 @@ def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver:
     span = float(t_end) - float(t0)
     if not span > 0:
         raise DiagramError(f"t_end = {t_end!r} must be after t0 = {t0!r}")
-    n = round(span / dt)
-    if abs(n * dt - span) > 1e-9 * max(span, 1.0):
-        raise DiagramError(f"t_end - t0 = {span:g} s is not a multiple of dt = {dt:g} s")
+    n, h_last = _steps(span, dt)
+    if h_last:
+        _check_short_steps(compiled, float(t0), float(t_end), n)
     every = 1 if log_interval is None else round(log_interval / dt)
     if every < 1 or abs(every * dt - (log_interval or dt)) > 1e-9 * max(dt, log_interval or dt):
         raise DiagramError(f"log_interval = {log_interval!r} s must be a positive multiple of dt = {dt:g} s")
@@ -78,13 +79,14 @@ def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver:
     rows, times = [], []
     try:
         try:
-            x = compiled.reset(float(t0))
+            x = compiled.reset(float(t0), float(t_end) if h_last else None)
             if compiled.hybrid and has_events(compiled):
                 loop = fixed_step_hybrid if solver in FIXED_STEP else scipy_hybrid
             else:
                 loop = _fixed_step if solver in FIXED_STEP else _scipy
-            failure = loop(RunSpec(compiled, x, float(t0), dt, n, every, solver, rtol, atol, rows, times))
-        except (SimulationError, DiagramError):
+            failure = loop(RunSpec(compiled, x, float(t0), dt, n, every, solver, rtol, atol, rows, times,
+                                   h_last, float(t_end)))
+        except (SimulationError, DiagramError, BlockContractError):
             raise
         except TerminateSimulation as stop:  # a block ended the run: a normal end, where it is
             _keep_row(stop, rows, times)
@@ -113,6 +115,30 @@ def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver:
     if failure is not None or bad is not None:
         _raise_non_finite(compiled, result, failure, bad)
     return result
+
+
+def _steps(span, dt):
+    """``(n, h_last)``: ``n`` whole master steps in ``span``, then a shorter last one of ``h_last``
+    (0.0 if ``span`` is a multiple of ``dt``), as FMPy and Simulink end a run."""
+    n = round(span / dt)
+    if abs(n * dt - span) <= 1e-9 * max(span, 1.0):
+        return n, 0.0
+    n = math.floor(span / dt)
+    return n, span - n * dt
+
+
+def _check_short_steps(c, t0, t_end, n):
+    """Every co-simulation block whose last step is shortened to end at ``t_end`` can vary its step."""
+    for b in c.cosim_blocks:
+        blk, (p, o) = c.blocks[b], c.timing[b]
+        if o > n or blk.can_vary_step:
+            continue
+        t_last = t0 + (o + (n - o) // p * p) * c.dt
+        raise DiagramError(
+            f"{blk.describe()} cannot vary its communication step (can_vary_step is False), but the run "
+            f"ends at t_end = {t_end:g} s, off the grid of dt = {c.dt:g} s: its last step, from t = {t_last:g} s, "
+            f"would be shortened from {c.period[b]:g} s to {t_end - t_last:g} s; choose t_end - t0 a "
+            f"multiple of its step (t_end = {t_last:g} or {t_last + c.period[b]:g} s)")
 
 
 def _keep_row(exc, rows, times):
@@ -160,8 +186,31 @@ def _fixed_step(run: RunSpec):
             x = rk4_step(t0, dt, k, x, k1)
         if not finite(x):
             return t0 + (k + 1) * dt, x
+    if run.h_last:
+        x = _last_step(run, x)
+        if not finite(x):
+            return run.t_end, x
     run.log_end(x)
     return None
+
+
+def _last_step(run: RunSpec, x):
+    """The shorter last step, from ``t0 + n dt`` to ``t_end`` (the loop of :func:`_fixed_step`)."""
+    c, n, h = run.compiled, run.n, run.h_last
+    t = run.time(n)
+    sig, k1 = c.major(t, n, x, True)
+    if run.logged(n):
+        run.log(t, sig)
+    if not c.n_states:
+        return x
+    if not run.rk4:
+        return x + h * k1 if c.array_mode else [a + h * b for a, b in zip(x, k1)]
+    if c.array_mode:
+        k2 = c.stage(t + 0.5 * h, x + 0.5 * h * k1)
+        k3 = c.stage(t + 0.5 * h, x + 0.5 * h * k2)
+        k4 = c.stage(run.t_end, x + h * k3)
+        return x + h / 6.0 * (k1 + 2.0 * (k2 + k3) + k4)
+    return c.rk4_step(t, h, 0, x, k1)
 
 
 def _scipy(run: RunSpec):
@@ -172,11 +221,11 @@ def _scipy(run: RunSpec):
     x = np.asarray(run.x0, dtype=float)
     hits = run.hit_steps()
     for ka, kb in zip(hits[:-1], hits[1:]):
-        ta, tb = t0 + ka * dt, t0 + kb * dt
+        ta, tb = run.time(ka), run.time(kb)
         sig, _ = c.major(ta, ka, x, True)
         if ka % every == 0:
             run.log(ta, sig)
-        logs = [k for k in range(ka + 1, kb + 1) if k % every == 0]
+        logs = [k for k in range(ka + 1, kb + 1) if run.logged(k)]
         if c.n_states:
             sol = solve_ivp(lambda t, y: c.stage(t, y), (ta, tb), x, method=method, rtol=run.rtol,
                             atol=run.atol, dense_output=True)
@@ -186,11 +235,12 @@ def _scipy(run: RunSpec):
         else:
             sol, xb = None, x
         for k in logs:
-            if k == kb and kb != n:
+            if k == kb and kb != run.k_end:
                 continue  # logged by the next segment's major pass
-            tk = t0 + k * dt
+            tk = run.time(k)
             xk = sol.sol(tk) if sol is not None else x
-            run.log(tk, c.major(tk, k if k == n else -1, xk if c.array_mode else list(xk), False)[0])
+            kk = (END if run.h_last else n) if k == run.k_end else -1
+            run.log(tk, c.major(tk, kk, xk if c.array_mode else list(xk), False)[0])
         if not np.all(np.isfinite(xb)):
             return tb, xb
         x = xb

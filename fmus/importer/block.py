@@ -423,6 +423,11 @@ class FmuBlock(Block):
     def output_derivative_order(self) -> int:
         return int(getattr(self.kind, "maxOutputDerivativeOrder", 0) or 0) if self.interface == "cs" else 0
 
+    @property
+    def can_vary_step(self) -> bool:
+        """The FMU's ``canHandleVariableCommunicationStepSize`` (co-simulation; FMI 2.0 and 3.0)."""
+        return self.interface == "cs" and bool(getattr(self.kind, "canHandleVariableCommunicationStepSize", False))
+
     def _set_input_derivatives(self, slopes):
         vrs, ders = [], []
         for (_, vs), s in zip(self.in_ports, slopes):

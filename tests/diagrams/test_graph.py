@@ -85,8 +85,6 @@ def test_bad_master_arguments():
         simulate(d, 1.0, 0.1, solver="rk5")
     with pytest.raises(DiagramError, match="dt = -0.1 must be a positive"):
         simulate(d, 1.0, -0.1)
-    with pytest.raises(DiagramError, match="t_end - t0 = 1.05 s is not a multiple of dt = 0.1 s"):
-        simulate(d, 1.05, 0.1)
     with pytest.raises(DiagramError, match="log_interval = 0.15 s must be a positive multiple"):
         simulate(d, 1.0, 0.1, log_interval=0.15)
     with pytest.raises(DiagramError, match="unknown signal\\(s\\) to log: \\['s.z'\\]"):
