@@ -20,7 +20,9 @@ continuous states afterwards. Here, as the FMI standard prescribes:
   takes them in.
 
 The communication grid is kept: a step cut by an event is completed by the
-remaining part, so signals are still logged at ``t0 + k dt``.
+remaining part, so signals are still logged at ``t0 + k dt``. Events that do not
+settle (more than ``MAX_EVENTS_PER_STEP`` in one master step: chattering, Zeno
+behaviour) end the run with a :class:`SimulationError` naming the blocks.
 """
 
 from __future__ import annotations
@@ -31,9 +33,12 @@ from ..errors import SimulationError
 from .firstcheck import check_vector
 from .run import RunSpec
 
-__all__ = ["fixed_step_hybrid", "scipy_hybrid", "has_events"]
+__all__ = ["fixed_step_hybrid", "scipy_hybrid", "has_events", "MAX_EVENTS_PER_STEP"]
 
 _NONE = np.zeros(0)
+
+#: More events than this in one master step: the events do not settle, the run ends.
+MAX_EVENTS_PER_STEP = 1000
 
 
 def has_events(c) -> bool:
@@ -44,8 +49,9 @@ def has_events(c) -> bool:
 class _Hybrid:
     """The hybrid blocks of a compiled diagram and the calls made on them."""
 
-    def __init__(self, c):
-        self.c = c
+    def __init__(self, c, t0):
+        self.c, self.t0 = c, t0
+        self.step, self.events = None, 0  # events counted in the current master step
         self.items = [(c.blocks[b], *c.state_slice.get(b, (0, 0))) for b in c.hybrid]
         self.n_events = sum(blk.n_events for blk, _, _ in self.items)
         self.stepped = [j for j, (blk, _, _) in enumerate(self.items) if blk.needs_completed_step]
@@ -97,6 +103,7 @@ class _Hybrid:
 
     def handle(self, t, x, which):
         """Event mode for the blocks ``which`` at ``(t, x)``; returns the states after it."""
+        self._count(t, which)
         x = np.array(x, dtype=float)
         us = self.c.probe(t, x)
         for j in sorted(which):
@@ -104,6 +111,22 @@ class _Hybrid:
             xe = blk.handle_event(t, x[a:b], us[j])
             x[a:b] = check_vector(blk, "handle_event", xe, b - a, "continuous states") if b > a else xe
         return x
+
+
+    def _count(self, t, which):
+        """One more event in the master step of ``t``; too many: the events do not settle."""
+        dt = self.c.dt
+        k = int((t - self.t0) // dt)
+        if k != self.step:
+            self.step, self.events = k, 0
+        self.events += 1
+        if self.events > MAX_EVENTS_PER_STEP:
+            names = ", ".join(self.items[j][0].describe() for j in sorted(which))
+            ta = self.t0 + k * dt
+            raise SimulationError(
+                f"events do not settle: more than {MAX_EVENTS_PER_STEP} events in the master step from "
+                f"t = {ta:g} s to {ta + dt:g} s, the last at t = {t:.12g} s, of {names} (chattering or Zeno "
+                "behaviour: give its switching a hysteresis, or a state that ends it)", None, t)
 
 
 def _tol(t):
@@ -172,7 +195,7 @@ def _take_inputs(c, hy, t, x, sig, k1):
 def fixed_step_hybrid(run: RunSpec):
     """The fixed-step loop of the master, with events; returns None or ``(t, x)`` at a non-finite state."""
     c, t0, dt, every, rk4 = run.compiled, run.t0, run.dt, run.every, run.rk4
-    hy = _Hybrid(c)
+    hy = _Hybrid(c, t0)
     stage = c.stage
     x = np.asarray(run.x0, dtype=float)
     for k in range(run.k_end):
@@ -216,7 +239,7 @@ def scipy_hybrid(run: RunSpec):
 
     c, t0, dt, every, method = run.compiled, run.t0, run.dt, run.every, run.solver
     solver_class = getattr(integrate, method)
-    hy = _Hybrid(c)
+    hy = _Hybrid(c, t0)
     fun = lambda t, y: np.asarray(c.stage(t, _as_state(c, y)), dtype=float)  # noqa: E731
     hits = run.hit_steps()
     x = np.asarray(run.x0, dtype=float)

@@ -86,7 +86,11 @@ def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver:
                 loop = _fixed_step if solver in FIXED_STEP else _scipy
             failure = loop(RunSpec(compiled, x, float(t0), dt, n, every, solver, rtol, atol, rows, times,
                                    h_last, float(t_end)))
-        except (SimulationError, DiagramError, BlockContractError):
+        except SimulationError as exc:
+            if exc.result is None:  # raised in a loop (events that do not settle): keep what was computed
+                exc.result = Result.from_rows(compiled, times, rows, keep)
+            raise
+        except (DiagramError, BlockContractError):
             raise
         except TerminateSimulation as stop:  # a block ended the run: a normal end, where it is
             _keep_row(stop, rows, times)
