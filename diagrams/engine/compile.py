@@ -210,9 +210,10 @@ class Compiled:
         idx = {b: i for i, b in enumerate(self.blocks)}
         for b in self.sampled:
             blk = self.blocks[b]
-            self.XD[idx[b]] = list(map(float, firstcheck.check_vector(
-                blk, "initial_state", blk.initial_state(), blk.n_dstates, "discrete states"))) \
-                if blk.n_dstates else None
+            xd0 = blk.initial_state() if blk.n_dstates else None
+            if xd0 is not None:
+                firstcheck.check_vector(blk, "initial_state", xd0, blk.n_dstates, "discrete states")
+            self.XD[idx[b]] = None if xd0 is None else list(map(float, xd0))
             self.H[idx[b]] = tuple([0.0] * p.size for p in blk.outputs)  # held until the first hit
         x = []
         for b, (a, c) in self.state_slice.items():

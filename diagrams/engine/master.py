@@ -52,6 +52,11 @@ def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver:
              cosim_iterations: int = 1, cosim_tolerance: float = 1e-10) -> Result:
     """Run ``diagram`` from ``t0`` to ``t_end`` with master step ``dt``.
 
+    If ``t_end - t0`` is not a multiple of ``dt`` the run ends with one shorter step to ``t_end``
+    (as FMPy and Simulink do): the clock stays ``t0 + k dt``, discrete blocks keep their hits,
+    and a co-simulation step that would pass ``t_end`` ends there (the block must declare
+    ``can_vary_step``; otherwise the run is refused before it starts).
+
     ``log_interval`` (a multiple of ``dt``; default ``dt``) sets how often signals
     are recorded; ``signals`` (names ``"block.port"``) limits which are kept.
     ``rtol``/``atol`` apply to the SciPy solvers only. ``coupling``
@@ -221,7 +226,7 @@ def _scipy(run: RunSpec):
     """Adaptive SciPy integration between sample hits, read at the log points."""
     from scipy.integrate import solve_ivp
 
-    c, t0, dt, n, every, method = run.compiled, run.t0, run.dt, run.n, run.every, run.solver
+    c, n, every, method = run.compiled, run.n, run.every, run.solver
     x = np.asarray(run.x0, dtype=float)
     hits = run.hit_steps()
     for ka, kb in zip(hits[:-1], hits[1:]):

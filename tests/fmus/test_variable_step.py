@@ -4,7 +4,6 @@ import pytest
 
 fmpy = pytest.importorskip("fmpy")
 
-from blocks import Constant  # noqa: E402
 from diagrams import Diagram, simulate  # noqa: E402
 from fmus import FmuBlock  # noqa: E402
 

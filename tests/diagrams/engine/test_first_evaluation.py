@@ -127,12 +127,8 @@ class Doubling(Block):
 
 def test_a_block_in_an_algebraic_loop_is_checked_too():
     d = Diagram()
-    d.add("c", Constant(1.0))
-    d.add("s", Sum("+-"))
     d.add("g", Doubling())
-    d.connect("c.y", "s.u1")
-    d.connect("s.y", "g.u")
-    d.connect("g.y", "s.u2")
+    d.connect("g.y", "g.u")  # a loop of one block
     with pytest.warns(AlgebraicLoopWarning), pytest.raises(
             BlockError, match=r"Doubling 'g': compute_outputs\(\) output port 'y': expected size 1, got size 2"):
         simulate(d, 1.0, 0.1)

@@ -47,13 +47,18 @@ class Receiver(Block):
         self.slopes.append(slopes)
 
 
-def test_nan_output_derivatives_make_the_receiver_hold_that_input_and_are_said_once(caplog):
+def _linear(source, caplog):
+    """The source feeding a receiver, linear extrapolation (Jacobi: the extrapolated end values are used)."""
     d = Diagram()
-    d.add("src", Source())
+    d.add("src", source)
     rec = d.add("rec", Receiver())
     d.connect("src.y", "rec.u")
     with caplog.at_level(logging.WARNING, logger="diagrams.engine.cosim"):
-        res = simulate(d, 0.5, H, extrapolation="linear", coupling="jacobi")
+        return rec, simulate(d, 0.5, H, extrapolation="linear", coupling="jacobi")
+
+
+def test_nan_output_derivatives_make_the_receiver_hold_that_input_and_are_said_once(caplog):
+    rec, res = _linear(Source(), caplog)
     assert rec.slopes == [[None]] * 5  # held, never NaN
     said = [r.getMessage() for r in caplog.records]
     assert len(said) == 2  # once per run each, over five steps
@@ -73,11 +78,6 @@ class Ramp(Source):
 
 
 def test_finite_output_derivatives_are_passed_on_and_nothing_is_said(caplog):
-    d = Diagram()
-    d.add("src", Ramp())
-    rec = d.add("rec", Receiver())
-    d.connect("src.y", "rec.u")
-    with caplog.at_level(logging.WARNING, logger="diagrams.engine.cosim"):
-        simulate(d, 0.5, H, extrapolation="linear", coupling="jacobi")
+    rec, _ = _linear(Ramp(), caplog)
     assert [s[0][0] for s in rec.slopes] == pytest.approx([1.0] * 5)
     assert not caplog.records
