@@ -20,7 +20,9 @@ continuous states afterwards. Here, as the FMI standard prescribes:
   takes them in.
 
 The communication grid is kept: a step cut by an event is completed by the
-remaining part, so signals are still logged at ``t0 + k dt``.
+remaining part, so signals are still logged at ``t0 + k dt``. Events that do not
+settle (more than ``MAX_EVENTS_PER_STEP`` in one master step: chattering, Zeno
+behaviour) end the run with a :class:`SimulationError` naming the blocks.
 """
 
 from __future__ import annotations
@@ -28,11 +30,15 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import SimulationError
+from .firstcheck import check_vector
 from .run import RunSpec
 
-__all__ = ["fixed_step_hybrid", "scipy_hybrid", "has_events"]
+__all__ = ["fixed_step_hybrid", "scipy_hybrid", "has_events", "MAX_EVENTS_PER_STEP"]
 
 _NONE = np.zeros(0)
+
+#: More events than this in one master step: the events do not settle, the run ends.
+MAX_EVENTS_PER_STEP = 1000
 
 
 def has_events(c) -> bool:
@@ -43,17 +49,24 @@ def has_events(c) -> bool:
 class _Hybrid:
     """The hybrid blocks of a compiled diagram and the calls made on them."""
 
-    def __init__(self, c):
-        self.c = c
+    def __init__(self, c, t0):
+        self.c, self.t0 = c, t0
+        self.step, self.events = None, 0  # events counted in the current master step
         self.items = [(c.blocks[b], *c.state_slice.get(b, (0, 0))) for b in c.hybrid]
         self.n_events = sum(blk.n_events for blk, _, _ in self.items)
         self.stepped = [j for j, (blk, _, _) in enumerate(self.items) if blk.needs_completed_step]
         self.sampling = [j for j, (blk, _, _) in enumerate(self.items) if blk.discrete_inputs]
+        self.fresh = True  # the run's first indicators are checked against the blocks' n_events
 
     def indicators(self, t, x):
         if not self.n_events:
             return _NONE
         us = self.c.probe(t, x)
+        if self.fresh:  # the same values, each block's checked once
+            zs = [check_vector(blk, "event_indicators", blk.event_indicators(t, x[a:b], u), blk.n_events,
+                               "event indicators (n_events)") for (blk, a, b), u in zip(self.items, us)]
+            self.fresh = False
+            return np.array([z for zb in zs for z in zb], dtype=float)
         return np.array([z for (blk, a, b), u in zip(self.items, us)
                          for z in blk.event_indicators(t, x[a:b], u)], dtype=float)
 
@@ -90,12 +103,30 @@ class _Hybrid:
 
     def handle(self, t, x, which):
         """Event mode for the blocks ``which`` at ``(t, x)``; returns the states after it."""
+        self._count(t, which)
         x = np.array(x, dtype=float)
         us = self.c.probe(t, x)
         for j in sorted(which):
             blk, a, b = self.items[j]
-            x[a:b] = blk.handle_event(t, x[a:b], us[j])
+            xe = blk.handle_event(t, x[a:b], us[j])
+            x[a:b] = check_vector(blk, "handle_event", xe, b - a, "continuous states") if b > a else xe
         return x
+
+
+    def _count(self, t, which):
+        """One more event in the master step of ``t``; too many: the events do not settle."""
+        dt = self.c.dt
+        k = int((t - self.t0) // dt)
+        if k != self.step:
+            self.step, self.events = k, 0
+        self.events += 1
+        if self.events > MAX_EVENTS_PER_STEP:
+            names = ", ".join(self.items[j][0].describe() for j in sorted(which))
+            ta = self.t0 + k * dt
+            raise SimulationError(
+                f"events do not settle: more than {MAX_EVENTS_PER_STEP} events in the master step from "
+                f"t = {ta:g} s to {ta + dt:g} s, the last at t = {t:.12g} s, of {names} (chattering or Zeno "
+                "behaviour: give its switching a hysteresis, or a state that ends it)", None, t)
 
 
 def _tol(t):
@@ -163,12 +194,12 @@ def _take_inputs(c, hy, t, x, sig, k1):
 
 def fixed_step_hybrid(run: RunSpec):
     """The fixed-step loop of the master, with events; returns None or ``(t, x)`` at a non-finite state."""
-    c, t0, dt, n, every, rk4 = run.compiled, run.t0, run.dt, run.n, run.every, run.rk4
-    hy = _Hybrid(c)
+    c, t0, dt, every, rk4 = run.compiled, run.t0, run.dt, run.every, run.rk4
+    hy = _Hybrid(c, t0)
     stage = c.stage
     x = np.asarray(run.x0, dtype=float)
-    for k in range(n):
-        t, t_next = t0 + k * dt, t0 + (k + 1) * dt
+    for k in range(run.k_end):
+        t, t_next = t0 + k * dt, run.time(k + 1)
         sig, k1 = c.major(t, k, _as_state(c, x), True)
         sig, k1, x = _take_inputs(c, hy, t, x, sig, k1)
         if k % every == 0:
@@ -208,12 +239,12 @@ def scipy_hybrid(run: RunSpec):
 
     c, t0, dt, every, method = run.compiled, run.t0, run.dt, run.every, run.solver
     solver_class = getattr(integrate, method)
-    hy = _Hybrid(c)
+    hy = _Hybrid(c, t0)
     fun = lambda t, y: np.asarray(c.stage(t, _as_state(c, y)), dtype=float)  # noqa: E731
     hits = run.hit_steps()
     x = np.asarray(run.x0, dtype=float)
     for ka, kb in zip(hits[:-1], hits[1:]):
-        ta, tb = t0 + ka * dt, t0 + kb * dt
+        ta, tb = run.time(ka), run.time(kb)
         sig, _ = c.major(ta, ka, _as_state(c, x), True)
         sig, _, x = _take_inputs(c, hy, ta, x, sig, None)
         if ka % every == 0:
