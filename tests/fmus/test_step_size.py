@@ -35,7 +35,6 @@ def _integrate(block, dt):
     return simulate(d, 1.0, dt)
 
 
-@pytest.mark.xfail(strict=False, reason="needs the master to give dt")
 def test_an_fmu_without_a_step_size_steps_at_the_masters_dt(no_step):
     """x = 2 t at every communication point, as with step_size = dt."""
     res = _integrate(FmuBlock(no_step, interface="cs"), 0.1)
