@@ -14,6 +14,12 @@ from pathlib import Path
 BAD_ARGUMENTS, RUN_FAILED = 2, 1  # argparse's own refusals exit with 2 too
 
 
+def _show_time(variant: str, t: float, t_end: float) -> None:
+    """Simulated time out of t_end, on one line of standard error (a long run shows it moves)."""
+    end = "\n" if t >= t_end else ""
+    print(f"\r  {variant}: t = {t:.6g} of {t_end:g} s", end=end, file=sys.stderr, flush=True)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m diagrams", description=__doc__)
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -65,7 +71,8 @@ def main(argv=None) -> int:
         elif args.cmd == "run":
             out = scenarios.run_scenario(args.name, scenarios.parse_overrides(args.set), args.out,
                                          figures=not args.no_figures,
-                                         progress=lambda v: print(f"  {v} done", flush=True))
+                                         progress=lambda v: print(f"  {v} done", flush=True),
+                                         on_time=_show_time)
             print(f"{args.name}: wrote {len(out['files'])} files to {args.out}")
         elif args.cmd == "reproduce":
             from .scenarios.report import reproduce

@@ -49,7 +49,7 @@ SCIPY_METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
 def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver: str = "rk4",
              log_interval: float | None = None, signals=None, rtol: float = 1e-8,
              atol: float = 1e-10, coupling: str = "gauss-seidel", extrapolation: str = "hold",
-             cosim_iterations: int = 1, cosim_tolerance: float = 1e-10) -> Result:
+             cosim_iterations: int = 1, cosim_tolerance: float = 1e-10, progress=None) -> Result:
     """Run ``diagram`` from ``t0`` to ``t_end`` with master step ``dt``.
 
     If ``t_end - t0`` is not a multiple of ``dt`` the run ends with one shorter step to ``t_end``
@@ -64,6 +64,8 @@ def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver:
     ``"linear"``) say how co-simulation blocks step, and ``cosim_iterations`` how often each
     communication step is redone from the blocks' saved states (:mod:`diagrams.engine.cosim`).
     Hybrid blocks (model-exchange FMUs) have their events handled (:mod:`diagrams.engine.events`).
+    ``progress(t, t_end)``, if given, is called as the run advances (about 100 times, at logged
+    points; it costs nothing when not given).
     """
     if solver not in FIXED_STEP + SCIPY_METHODS:
         raise DiagramError(f"unknown solver {solver!r}; choose one of {', '.join(FIXED_STEP + SCIPY_METHODS)}")
@@ -81,7 +83,7 @@ def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver:
         raise DiagramError(f"log_interval = {log_interval!r} s must be a positive multiple of dt = {dt:g} s")
     keep = _selection(compiled, signals)
 
-    rows, times = [], []
+    rows, times = [], ([] if progress is None else _ProgressTimes(progress, float(t0), float(t_end)))
     try:
         try:
             x = compiled.reset(float(t0), float(t_end) if h_last else None)
@@ -124,6 +126,22 @@ def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver:
     if failure is not None or bad is not None:
         _raise_non_finite(compiled, result, failure, bad)
     return result
+
+
+class _ProgressTimes(list):
+    """The list of logged times, telling ``progress(t, t_end)`` every hundredth of the run."""
+
+    def __init__(self, progress, t0: float, t_end: float):
+        super().__init__()
+        self._progress, self._t_end = progress, t_end
+        self._every = (t_end - t0) / 100.0
+        self._next = t0
+
+    def append(self, t):
+        super().append(t)
+        if t >= self._next or t >= self._t_end:
+            self._next = t + self._every
+            self._progress(t, self._t_end)
 
 
 def _steps(span, dt):

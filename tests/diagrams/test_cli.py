@@ -154,3 +154,20 @@ def test_show_lists_parameters_with_units_ranges_and_the_variants(capsys):
     assert out.rstrip().endswith("variants: ISM, ISMC, FISM, FFOISM")
     assert main(["show", "nope"]) == 2
     assert "unknown scenario 'nope'" in capsys.readouterr().err
+
+
+def test_a_run_shows_simulated_time_on_stderr(capsys, tmp_path):
+    assert main(["run", "examples.pid_msd", "--out", str(tmp_path), "--no-figures", "--set", "t_end=2.0"]) == 0
+    err = capsys.readouterr().err
+    shown = [line for line in err.replace("\r", "\n").splitlines() if line.startswith("  PID: t = ")]
+    assert 50 <= len(shown) <= 102 and shown[-1] == "  PID: t = 2 of 2 s"
+    times = [float(line.split()[3]) for line in shown]
+    assert times == sorted(times)
+
+
+def test_simulate_progress_is_called_up_to_t_end():
+    from diagrams import simulate
+    seen = []
+    d = pid_mass_spring_damper(scenarios.get("examples.pid_msd").params())
+    simulate(d, t_end=1.0005, dt=1e-3, progress=lambda t, t_end: seen.append((t, t_end)))
+    assert seen[0] == (0.0, 1.0005) and seen[-1] == (1.0005, 1.0005) and len(seen) <= 102
