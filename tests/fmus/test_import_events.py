@@ -84,3 +84,15 @@ def test_a_co_simulation_fmu_ends_the_simulation_from_its_internal_steps(zoo, ve
     res = _run(blk, 2.5)
     assert res.terminated is not None and "in the step from t = 1.23 s" in res.terminated, res.terminated
     assert res.time[-1] == pytest.approx(1.23)
+
+
+@pytest.mark.parametrize("version", ["2.0", "3.0"])
+def test_an_event_iteration_that_does_not_settle_is_refused_naming_the_fmu(zoo, version):
+    """1001 passes asked: past the importer's limit of 1000 the run stops with the FMU and time named."""
+    from diagrams import SimulationError
+    blk = FmuBlock(zoo[("Steps", version)], interface="me", parameters={"n_passes": 1001})
+    with pytest.raises(SimulationError, match=r"block 'fmu' \(FmuBlock\) raised FmuError: FMU 'fmu': the event "
+                                              r"iteration at t = 0 s did not converge in 1000 iterations"):
+        _run(blk, 0.5)
+    ok = FmuBlock(zoo[("Steps", version)], interface="me", parameters={"n_passes": 1000})
+    assert _run(ok, 0.05)["fmu.passes"][-1, 0] == 1000

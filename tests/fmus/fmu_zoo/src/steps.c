@@ -22,7 +22,7 @@ static const Variable vars[] = {
     {4, "passes", I32, 1, offsetof(Model, passes), CALCULATED},
     {5, "pass", I32, 1, offsetof(Model, pass), CALCULATED},
     {6, "steps", I32, 1, offsetof(Model, steps), CALCULATED},
-    {7, "n_passes", I32, 1, offsetof(Model, n_passes), FIXED, 1, 100},
+    {7, "n_passes", I32, 1, offsetof(Model, n_passes), FIXED, 1, 2000},
     {8, "every", I32, 1, offsetof(Model, every), FIXED, 0, 1e9},
     {9, "t_end", F64, 1, offsetof(Model, t_end), FIXED, 0, INFINITY},
 };

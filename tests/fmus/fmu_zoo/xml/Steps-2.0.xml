@@ -23,7 +23,7 @@
     <!-- index 5 --><ScalarVariable name="passes" valueReference="4" description="Passes of the event iteration so far" causality="output" variability="discrete" initial="calculated"><Integer/></ScalarVariable>
     <!-- index 6 --><ScalarVariable name="pass" valueReference="5" description="Passes of the last event" causality="local" variability="discrete" initial="calculated"><Integer/></ScalarVariable>
     <!-- index 7 --><ScalarVariable name="steps" valueReference="6" description="Accepted integrator steps so far" causality="local" variability="discrete" initial="calculated"><Integer/></ScalarVariable>
-    <!-- index 8 --><ScalarVariable name="n_passes" valueReference="7" description="Passes of the event iteration at each event" causality="parameter" variability="fixed" initial="exact"><Integer start="3" min="1" max="100"/></ScalarVariable>
+    <!-- index 8 --><ScalarVariable name="n_passes" valueReference="7" description="Passes of the event iteration at each event" causality="parameter" variability="fixed" initial="exact"><Integer start="3" min="1" max="2000"/></ScalarVariable>
     <!-- index 9 --><ScalarVariable name="every" valueReference="8" description="A step event at every every-th integrator step (0: none)" causality="parameter" variability="fixed" initial="exact"><Integer start="0" min="0"/></ScalarVariable>
     <!-- index 10 --><ScalarVariable name="t_end" valueReference="9" description="The first integrator step at or after t_end ends the simulation (0: never)" causality="parameter" variability="fixed" initial="exact"><Real unit="s" start="0" min="0"/></ScalarVariable>
   </ModelVariables>

@@ -23,7 +23,7 @@
     <Int32 name="passes" valueReference="4" description="Passes of the event iteration so far" causality="output" variability="discrete" initial="calculated"/>
     <Int32 name="pass" valueReference="5" description="Passes of the last event" causality="local" variability="discrete" initial="calculated"/>
     <Int32 name="steps" valueReference="6" description="Accepted integrator steps so far" causality="local" variability="discrete" initial="calculated"/>
-    <Int32 name="n_passes" valueReference="7" description="Passes of the event iteration at each event" causality="parameter" variability="fixed" start="3" min="1" max="100"/>
+    <Int32 name="n_passes" valueReference="7" description="Passes of the event iteration at each event" causality="parameter" variability="fixed" start="3" min="1" max="2000"/>
     <Int32 name="every" valueReference="8" description="A step event at every every-th integrator step (0: none)" causality="parameter" variability="fixed" start="0" min="0"/>
     <Float64 name="t_end" valueReference="9" description="The first integrator step at or after t_end ends the simulation (0: never)" causality="parameter" variability="fixed" unit="s" start="0" min="0"/>
   </ModelVariables>
