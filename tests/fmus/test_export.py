@@ -692,12 +692,15 @@ def test_cli_errors_are_one_line_without_traceback(tmp_path, args, status, text)
 
 @pytest.mark.slow
 def test_cli_build_failure_is_status_1(tmp_path):
-    """No compiler (nor cmake) on PATH: the binary cannot be built; one line, status 1, no file."""
+    """No compiler (nor cmake) on PATH: the binary cannot be built; one error line after the progress lines,
+    status 1, no file."""
     env = {**os.environ, "PYTHONPATH": str(REPO), "PATH": str(tmp_path / "empty")}
     env.pop("CC", None)
     run = subprocess.run([sys.executable, "-m", "fmus", "export", "unicycle"], cwd=tmp_path, env=env,
                          capture_output=True, text=True)
     assert run.returncode == 1, run.stderr
     lines = run.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error: cannot build the FMU binary: ") and run.stdout == ""
+    assert lines[:2] == ["generating the C sources and model description of the FMI 2.0 CS+ME FMU of 'unicycle'",
+                         "building the binary with cmake and the C compiler (a few seconds)"]
+    assert len(lines) == 3 and lines[2].startswith("error: cannot build the FMU binary: ") and run.stdout == ""
     assert list(tmp_path.iterdir()) == []
