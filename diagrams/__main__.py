@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
 BAD_ARGUMENTS, RUN_FAILED = 2, 1  # argparse's own refusals exit with 2 too
 
@@ -79,11 +78,12 @@ def main(argv=None) -> int:
 
             print(f"wrote {reproduce(args.out, args.only)}")
         elif args.cmd == "draw":
-            from .draw import FORMATS, draw
+            from .draw import check_target, draw
 
-            if Path(args.out).suffix not in FORMATS:
-                print(f"error: cannot draw to {args.out!r}: the suffix must be one of {', '.join(FORMATS)}",
-                      file=sys.stderr)
+            try:
+                check_target(args.out)
+            except ValueError as e:  # a suffix draw cannot write: a bad argument, checked before any build
+                print(f"error: {e}", file=sys.stderr)
                 return BAD_ARGUMENTS
 
             sc = scenarios.get(args.name)

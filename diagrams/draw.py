@@ -8,7 +8,7 @@ from pathlib import Path
 
 from .graph import Diagram, flatten
 
-__all__ = ["to_dot", "draw", "FORMATS"]
+__all__ = ["to_dot", "draw", "check_target", "FORMATS"]
 
 FORMATS = (".dot", ".svg", ".png", ".pdf")  #: what draw() writes
 
@@ -44,12 +44,18 @@ def to_dot(diagram: Diagram) -> str:
     return "\n".join(lines) + "\n"
 
 
+def check_target(path) -> Path:
+    """``path`` as a Path if :func:`draw` can write it (by its suffix), else ValueError saying what it can."""
+    path = Path(path)
+    if path.suffix not in FORMATS:
+        raise ValueError(f"cannot draw to {str(path)!r}: the suffix must be one of {', '.join(FORMATS)}")
+    return path
+
+
 def draw(diagram: Diagram, path) -> list[Path]:
     """Write ``path`` as DOT (``.dot``) or, with Graphviz's ``dot`` program, rendered as SVG, PNG or PDF
     (the ``.dot`` beside it is written too). Another suffix is refused before anything is written."""
-    path = Path(path)
-    if path.suffix not in FORMATS:
-        raise ValueError(f"cannot draw to {path.name!r}: the suffix must be one of {', '.join(FORMATS)}")
+    path = check_target(path)
     exe = shutil.which("dot")
     if path.suffix != ".dot" and exe is None:
         raise FileNotFoundError(f"rendering {path.suffix} needs Graphviz's 'dot' program (apt-get install graphviz); "

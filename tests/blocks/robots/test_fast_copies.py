@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
+from blocks import BlockError
 from blocks.robots.dynamics import RobotParameters
 from blocks.robots.models import differential_drive, dynamic_robot, unicycle
 from blocks.robots.unicycle import Unicycle
@@ -63,5 +64,5 @@ def test_robot_parameters_agree_with_the_model_on_validity_and_input_matrix(m, I
 
 
 def test_nominal_H_refuses_a_singular_robot_naming_the_check():
-    with pytest.raises(Exception, match=r"nominal_H: RobotParameters: I - m d\^2 = -0.12\d* must be > 0 \(I = 0.04, m = 4.0, d = 0.2\)"):
+    with pytest.raises(BlockError, match=r"nominal_H: RobotParameters: I - m d\^2 = -0.12\d* must be > 0 \(I = 0.04, m = 4.0, d = 0.2\)"):
         nominal_H(m=4.0, I=0.04, d=0.2)
