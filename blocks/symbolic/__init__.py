@@ -1,12 +1,14 @@
-"""Models written once as sympy equations: the model (:mod:`.plant`) and its block (:mod:`.block`).
+"""Models written once as sympy equations: the model (:mod:`.plant`), its block (:mod:`.block`) and
+their C code (:mod:`.ccode`).
 
-The same expressions give the block's numeric functions and the C code of an exported FMU
-(:mod:`fmus.export`), so the two cannot drift apart.
+The same expressions give the block's numeric functions, the fused C of a compiled diagram
+(``diagrams.engine.native``) and the C code of an exported FMU (:mod:`fmus.export`), so none can
+drift apart.
 """
 
-from .block import PlantBlock
+from .block import PlantBlock, SymbolicBlock
 from .plant import (Constraint, Dependency, Input, NumericPlant, Output, PortLayout, PortSpec, Scalar, State,
                     SymbolicParameter, SymbolicPlant)
 
-__all__ = ["PlantBlock", "Constraint", "Dependency", "Input", "NumericPlant", "Output", "PortLayout", "PortSpec",
+__all__ = ["PlantBlock", "SymbolicBlock", "Constraint", "Dependency", "Input", "NumericPlant", "Output", "PortLayout", "PortSpec",
            "Scalar", "State", "SymbolicParameter", "SymbolicPlant"]

@@ -1,9 +1,11 @@
-"""A :class:`~blocks.symbolic.SymbolicPlant` as a continuous block.
+"""A :class:`~blocks.symbolic.SymbolicPlant` as a block: continuous, discrete or algebraic.
 
-The plant's equations are written once (sympy); this block evaluates the
-numeric functions generated from them, and :func:`fmus.export_fmu` turns the
-same expressions into an FMU's C code, so the two cannot drift apart.
-Port units join the per-element units (:func:`blocks.units.port_unit`).
+The equations are written once (sympy); this block evaluates the numeric functions
+generated from them (``sympy.lambdify`` with common subexpressions), the master fuses
+connected symbolic blocks into generated C (``diagrams.engine.native``), and
+:func:`fmus.export_fmu` turns the same expressions into an FMU's C code, so none of
+them can drift apart. Port units join the per-element units (:func:`blocks.units.port_unit`);
+each output's feedthrough is read off its expressions.
 """
 
 from __future__ import annotations
@@ -13,52 +15,68 @@ import numpy as np
 from ..core import Block, BlockError, Port, as_vector
 from ..units import port_unit
 
-__all__ = ["PlantBlock"]
+__all__ = ["SymbolicBlock", "PlantBlock"]
 
 
-class PlantBlock(Block):
-    """Continuous block from a symbolic plant: ``dx/dt = f(x, u, p)``, ``y = g(x, u, p)``.
+class SymbolicBlock(Block):
+    """A block from symbolic equations (``model``: a :class:`~blocks.symbolic.SymbolicPlant`).
 
-    ``x0`` defaults to the plant's start values; ``params`` override its
-    parameter defaults (validated against the plant's ranges).
+    Continuous model: ``dx/dt = f(t, x, u, p)``, ``y = g(t, x, u, p)``; discrete model:
+    ``x[k+1] = F(t_k, x[k], u, p)`` and ``y = g(t_k, x[k], u, p)`` at its sample hits (the
+    model's ``sample_time`` and ``offset``), held in between; algebraic: ``y = g(t, u, p)``.
+    Ports, units and per-output feedthrough are the model's. ``x0`` defaults to the model's
+    start values; ``params`` override its parameter defaults (validated against its ranges
+    and constraints). ``params_values`` holds the values in the model's parameter order.
     """
 
     splits_outputs = True  # u = None gives the input-free outputs (diagrams.engine.compile evaluates them ahead)
 
-    def __init__(self, plant, x0=None, **params):
+    def __init__(self, model, x0=None, **params):
         try:
-            self.num = plant.numeric(params)
+            self.num = model.numeric(params)
         except ValueError as e:
             raise BlockError(str(e)) from None
-        self.plant = plant
-        lay = plant.port_layout()
-        self.n_states = lay.n_states
-        self.x0 = as_vector(plant.x0 if x0 is None else x0, lay.n_states, f"{plant.name}: x0")
+        self.model = model
+        lay = model.port_layout()
+        n = len(model.state_symbols)
+        if model.is_discrete:
+            self.n_dstates, self.sample_time, self.offset = n, model.sample_time, model.offset
+        else:
+            self.n_states = n
+        self.x0 = as_vector(model.x0 if x0 is None else x0, n, f"{model.name}: x0") if n else np.zeros(0)
         self.set_ports(
             inputs=[Port(p.name, p.size, port_unit(p.units), "; ".join(p.description)) for p in lay.inputs],
             outputs=[Port(p.name, p.size, port_unit(p.units), "; ".join(p.description),
                           depends_on=tuple(lay.feedthrough.get(p.name, ()))) for p in lay.outputs])
         self._cuts = [(p.offset, p.offset + p.size) for p in lay.outputs]
-        self._f, self._g, self._p = self.num._f, self.num._g, self.num.p
-        n_in = len(lay.inputs)
-        if n_in == 1:
-            self._flat = lambda u: u[0]
-        else:
-            self._flat = lambda u: [v for ui in u for v in ui]
-        self._u0 = list(plant.u0)
-        if lay.n_outputs == lay.n_states and not self.feedthrough and self._is_state_output():
+        self._f, self._g, self.params_values = self.num._f, self.num._g, self.num.p
+        self._flat = (lambda u: u[0]) if len(lay.inputs) == 1 else (lambda u: [v for ui in u for v in ui])
+        self._u0 = list(model.u0)
+        if self.n_states and lay.n_outputs == n and not self.feedthrough and self._is_state_output():
             self.outputs_are_states = len(self.outputs) == 1
+
+    @property
+    def plant(self):
+        """The model (the name PlantBlock users know)."""
+        return self.model
 
     def _is_state_output(self) -> bool:
         x = np.arange(1.0, self.n_states + 1.0)
-        return list(self._g(list(x), self._u0, self._p)) == list(x)
+        return list(self._g(0.0, list(x), self._u0, self.params_values)) == list(x)
 
     def initial_state(self):
         return self.x0.copy()
 
     def compute_outputs(self, t, x, u):
-        y = self._g(x, self._u0 if u is None else self._flat(u), self._p)
+        y = self._g(t, () if x is None else x, self._u0 if u is None else self._flat(u), self.params_values)
         return tuple(y[a:b] for a, b in self._cuts)
 
     def derivatives(self, t, x, u):
-        return self._f(x, self._flat(u), self._p)
+        return self._f(t, x, self._flat(u), self.params_values)
+
+    def update(self, t, xd, u):
+        return self._f(t, xd, self._flat(u), self.params_values)
+
+
+#: The continuous-plant block of earlier releases: the same class.
+PlantBlock = SymbolicBlock

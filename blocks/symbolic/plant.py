@@ -1,18 +1,29 @@
-"""A plant's equations written once in sympy.
+"""Any block's equations written once in sympy.
 
-`SymbolicPlant` holds the state-space form  dx/dt = f(x, u, p),  y = g(x, u, p)
-of a continuous-time plant: named states, input ports, output ports and
-validated parameters, all with SI unit strings.  Everything else is derived from
-these expressions:
+`SymbolicPlant` (the name is historical: it holds plants, controllers, references and
+disturbances alike) is one of
+
+* continuous:  dx/dt = f(t, x, u, p),   y = g(t, x, u, p)
+* discrete:    x[k+1] = F(t_k, x[k], u, p),  y = g(t_k, x[k], u, p), at the hits
+  ``t_k = offset + k * sample_time`` (outputs held in between)
+* algebraic:   y = g(t, u, p) (no states)
+
+with named states, input ports, output ports and validated parameters, all with SI unit
+strings; ``t`` enters only through the model's declared ``time`` symbol. ``Piecewise``,
+``Min``/``Max``, ``sign``, ``Abs``, ``tanh``, ``atan2`` and real powers such as
+``sign(e)*Abs(e)**(7/9)`` are all allowed. Everything else is derived from these
+expressions:
 
 * fast numeric functions for Python (`SymbolicPlant.numeric`): f, g and the exact
   Jacobians df/dx, df/du, dg/dx, dg/du, generated with `sympy.lambdify` and common
   sub-expression elimination;
 * the dependency structure (which outputs and derivatives depend on which states
   and inputs, and how), so callers know about direct feedthrough;
-* the port layout a diagram block needs (`SymbolicPlant.port_layout`).
+* the port layout a diagram block needs (`SymbolicPlant.port_layout`);
+* C code (:mod:`blocks.symbolic.ccode`): the master fuses the symbolic blocks of a
+  diagram into generated C, and the FMU exporter (`fmus.export`) builds FMUs from the
+  same expressions.
 
-The FMU exporter (`fmus.export`) generates C code from the same expressions.
 This module does not depend on the rest of `blocks`.
 
 Conventions: a port of one scalar is named like the port (``v``); the elements of
@@ -286,32 +297,59 @@ def _flatten_ports(ports: Sequence[Input] | Sequence[Output]) -> tuple[Scalar, .
     return tuple(scalars)
 
 
+def _jacobian(f: sp.Matrix, wrt: list) -> sp.Matrix:
+    """The Jacobian of ``f`` with respect to ``wrt``, every symbol taken as real, and the
+    derivatives of the non-smooth functions taken almost everywhere: d|e|/de = sign(e),
+    d sign(e)/de = 0 (DiracDelta dropped), Heaviside(a) = 1 for a > 0 and 0 otherwise."""
+    if not wrt or not f.rows:
+        return sp.zeros(f.rows, len(wrt))
+    symbols = set().union(*(e.free_symbols for e in f)) | set(wrt)
+    real = {s: sp.Dummy(s.name, real=True) for s in symbols if not s.is_real}
+    back = {v: k for k, v in real.items()}
+    jac = f.xreplace(real).jacobian([real.get(s, s) for s in wrt])
+    jac = jac.replace(lambda e: isinstance(e, sp.DiracDelta), lambda e: sp.S.Zero)
+    jac = jac.replace(lambda e: isinstance(e, sp.Heaviside),
+                      lambda e: sp.Piecewise((sp.S.One, e.args[0] > 0), (sp.S.Zero, True)))
+    if jac.has(sp.Derivative, sp.Subs):
+        raise ValueError(f"cannot differentiate {f.T} exactly: the Jacobian has unevaluated derivatives")
+    return jac.xreplace(back)
+
+
 class SymbolicPlant:
-    """A continuous-time plant  dx/dt = f(x, u, p),  y = g(x, u, p)  in sympy.
+    """A model  dx/dt = f(t, x, u, p)  (or  x[k+1] = F(t_k, x[k], u, p)),  y = g(t, x, u, p)  in sympy.
 
     Parameters
     ----------
     name : a C identifier (it becomes the FMU's model identifier).
     description : one line, with the thesis equation numbers.
-    states : `State` objects, in state-vector order.
+    states : continuous `State` objects, in state-vector order.
     inputs, outputs : `Input` / `Output` ports, in flat-vector order.
     parameters : `SymbolicParameter` objects.
     derivatives : f, one expression per state (sequence in state order, or a
         mapping state symbol -> expression).
     constraints : `Constraint` relations between parameters checked together
         with the ranges (a violated one raises ValueError).
+    time : the symbol standing for the time t in the expressions, if any.
+    discrete_states, updates, sample_time, offset : a discrete model instead: its
+        states (`State`), their next values F (as ``derivatives``), the sample time
+        and the offset of the first hit, in seconds.
     """
 
     def __init__(
         self,
         name: str,
         description: str,
-        states: Sequence[State],
-        inputs: Sequence[Input],
-        outputs: Sequence[Output],
-        parameters: Sequence[SymbolicParameter],
-        derivatives: Sequence[Any] | Mapping[sp.Symbol, Any],
+        states: Sequence[State] = (),
+        inputs: Sequence[Input] = (),
+        outputs: Sequence[Output] = (),
+        parameters: Sequence[SymbolicParameter] = (),
+        derivatives: Sequence[Any] | Mapping[sp.Symbol, Any] = (),
         constraints: Sequence[Constraint] = (),
+        time: sp.Symbol | None = None,
+        discrete_states: Sequence[State] = (),
+        updates: Sequence[Any] | Mapping[sp.Symbol, Any] = (),
+        sample_time: float | None = None,
+        offset: float = 0.0,
     ) -> None:
         if not isinstance(name, str) or not _IDENTIFIER.match(name):
             raise ValueError(f"plant name must be a C identifier, got {name!r}")
@@ -322,29 +360,29 @@ class SymbolicPlant:
         self.outputs = tuple(outputs)
         self.parameters = tuple(parameters)
         self.constraints = tuple(constraints)
-        if not self.states:
-            raise ValueError(f"plant '{name}': at least one state is required")
+        self.discrete_states = tuple(discrete_states)
+        if time is not None and not isinstance(time, sp.Symbol):
+            raise TypeError(f"plant '{name}': time must be a sympy Symbol, got {time!r}")
+        self.time = time
         for group, cls in ((self.states, State), (self.inputs, Input), (self.outputs, Output),
-                           (self.parameters, SymbolicParameter), (self.constraints, Constraint)):
+                           (self.parameters, SymbolicParameter), (self.constraints, Constraint),
+                           (self.discrete_states, State)):
             for item in group:
                 if not isinstance(item, cls):
                     raise TypeError(f"plant '{name}': expected {cls.__name__}, got {item!r}")
+        if self.states and self.discrete_states:
+            raise ValueError(f"plant '{name}': a model has continuous states or discrete states, not both "
+                             "(split it into a continuous and a discrete model)")
+        if not (self.states or self.discrete_states or self.outputs):
+            raise ValueError(f"plant '{name}': a model needs states, discrete states or outputs")
+        self.sample_time, self.offset = self._timing(sample_time, offset)
 
-        state_symbols = [s.symbol for s in self.states]
-        if isinstance(derivatives, Mapping):
-            missing = [s.name for s in state_symbols if s not in derivatives]
-            extra = [str(k) for k in derivatives if k not in state_symbols]
-            if missing or extra:
-                raise ValueError(f"plant '{name}': derivatives missing for {missing}, given for unknown states {extra}")
-            exprs = [derivatives[s] for s in state_symbols]
-        else:
-            exprs = list(derivatives)
-            if len(exprs) != len(self.states):
-                raise ValueError(f"plant '{name}': {len(exprs)} derivative expressions for {len(self.states)} states")
-        self.derivative_expressions: tuple[sp.Expr, ...] = tuple(sp.sympify(e) for e in exprs)
+        self.derivative_expressions: tuple[sp.Expr, ...] = self._per_state(self.states, derivatives, "derivative")
+        self.update_expressions: tuple[sp.Expr, ...] = self._per_state(self.discrete_states, updates, "update")
 
         self.input_scalars = _flatten_ports(self.inputs)
         self.output_scalars = _flatten_ports(self.outputs)
+        state_symbols = [s.symbol for s in self.states + self.discrete_states]
         self.state_symbols = tuple(state_symbols)
         self.input_symbols = tuple(s.symbol for s in self.input_scalars)
         self.parameter_symbols = tuple(p.symbol for p in self.parameters)
@@ -355,10 +393,40 @@ class SymbolicPlant:
         self.parameter_values(self.defaults)  # the defaults must be valid
         self._cache: dict[Any, Any] = {}
 
+    def _timing(self, sample_time, offset) -> tuple[float | None, float]:
+        """(sample time, offset) of a discrete model, validated; (None, 0.0) for a continuous one."""
+        if not self.discrete_states:
+            if sample_time is not None:
+                raise ValueError(f"plant '{self.name}': a sample time needs discrete states")
+            return None, 0.0
+        ts = _finite(sample_time, f"plant '{self.name}': sample time") if sample_time is not None else None
+        if ts is None or ts <= 0:
+            raise ValueError(f"plant '{self.name}': discrete states need a sample time > 0 s, got {sample_time!r}")
+        off = _finite(offset, f"plant '{self.name}': offset")
+        if off < 0:
+            raise ValueError(f"plant '{self.name}': offset = {off!r} s must be >= 0")
+        return ts, off
+
+    def _per_state(self, states, given, what) -> tuple[sp.Expr, ...]:
+        """One expression per state, from a sequence in state order or a mapping symbol -> expression."""
+        symbols = [s.symbol for s in states]
+        if isinstance(given, Mapping):
+            missing = [s.name for s in symbols if s not in given]
+            extra = [str(k) for k in given if k not in symbols]
+            if missing or extra:
+                raise ValueError(f"plant '{self.name}': {what}s missing for {missing}, given for unknown states {extra}")
+            exprs = [given[s] for s in symbols]
+        else:
+            exprs = list(given)
+            if len(exprs) != len(symbols):
+                raise ValueError(f"plant '{self.name}': {len(exprs)} {what} expressions for {len(symbols)} states")
+        return tuple(sp.sympify(e) for e in exprs)
+
     # ------------------------------------------------------------------ checks
     def _check_names(self) -> None:
         seen: dict[str, str] = {}
-        named = [(s.name, "state") for s in self.states] + [(p.name, "parameter") for p in self.parameters]
+        named = [(s.name, "state") for s in self.states + self.discrete_states]
+        named += [(p.name, "parameter") for p in self.parameters]
         named += [(s.name, "input") for s in self.input_scalars] + [(s.name, "output") for s in self.output_scalars]
         for key, what in named:
             if key in seen:
@@ -379,12 +447,15 @@ class SymbolicPlant:
                 if not _IDENTIFIER.match(s.name):
                     raise ValueError(f"plant '{self.name}': symbol name '{s.name}' is not an identifier")
         all_symbols = self.state_symbols + self.input_symbols + self.parameter_symbols
+        all_symbols += (self.time,) if self.time is not None else ()
         names = [s.name for s in all_symbols]
         if len(set(names)) != len(names):
             dup = sorted({n for n in names if names.count(n) > 1})
             raise ValueError(f"plant '{self.name}': symbol names used more than once: {dup}")
         allowed = set(all_symbols)
         labelled = [(f"derivative of state '{s.name}'", e) for s, e in zip(self.states, self.derivative_expressions)]
+        labelled += [(f"update of discrete state '{s.name}'", e)
+                     for s, e in zip(self.discrete_states, self.update_expressions)]
         labelled += [(f"output '{s.name}'", s.expression) for s in self.output_scalars]
         for label, expr in labelled:
             unknown = expr.free_symbols - allowed
@@ -402,7 +473,22 @@ class SymbolicPlant:
     # -------------------------------------------------------------- sizes etc.
     @property
     def n_states(self) -> int:
+        """The number of continuous states."""
         return len(self.states)
+
+    @property
+    def n_dstates(self) -> int:
+        """The number of discrete states."""
+        return len(self.discrete_states)
+
+    @property
+    def is_discrete(self) -> bool:
+        return bool(self.discrete_states)
+
+    @property
+    def evolution_expressions(self) -> tuple[sp.Expr, ...]:
+        """``f`` of the model: the derivatives dx/dt (continuous) or the updates x[k+1] (discrete)."""
+        return self.update_expressions if self.is_discrete else self.derivative_expressions
 
     @property
     def n_inputs(self) -> int:
@@ -414,7 +500,7 @@ class SymbolicPlant:
 
     @property
     def state_names(self) -> tuple[str, ...]:
-        return tuple(s.name for s in self.states)
+        return tuple(s.name for s in self.states + self.discrete_states)
 
     @property
     def input_names(self) -> tuple[str, ...]:
@@ -430,8 +516,8 @@ class SymbolicPlant:
 
     @property
     def x0(self) -> tuple[float, ...]:
-        """Start values of the states."""
-        return tuple(s.start for s in self.states)
+        """Start values of the states (continuous or discrete)."""
+        return tuple(s.start for s in self.states + self.discrete_states)
 
     @property
     def u0(self) -> tuple[float, ...]:
@@ -485,19 +571,14 @@ class SymbolicPlant:
 
     # -------------------------------------------------------------- structure
     def jacobian_expressions(self) -> dict[str, sp.Matrix]:
-        """Exact Jacobians {'dfdx', 'dfdu', 'dgdx', 'dgdu'} as sympy matrices."""
+        """Exact Jacobians {'dfdx', 'dfdu', 'dgdx', 'dgdu'} as sympy matrices (f: derivatives or updates)."""
         if "jac" not in self._cache:
-            f = sp.Matrix(self.derivative_expressions)
+            f = sp.Matrix(self.evolution_expressions) if self.state_symbols else sp.zeros(0, 1)
             g = sp.Matrix(self.output_expressions) if self.output_expressions else sp.zeros(0, 1)
-            x = sp.Matrix(self.state_symbols)
-            u = sp.Matrix(self.input_symbols) if self.input_symbols else None
-            nx, nu, ny = self.n_states, self.n_inputs, self.n_outputs
-            self._cache["jac"] = {
-                "dfdx": f.jacobian(x),
-                "dfdu": f.jacobian(u) if nu else sp.zeros(nx, 0),
-                "dgdx": g.jacobian(x) if ny else sp.zeros(0, nx),
-                "dgdu": g.jacobian(u) if (ny and nu) else sp.zeros(ny, nu),
-            }
+            nx, nu, ny = len(self.state_symbols), self.n_inputs, self.n_outputs
+            x, u = list(self.state_symbols), list(self.input_symbols)
+            self._cache["jac"] = {"dfdx": _jacobian(f, x), "dfdu": _jacobian(f, u),
+                                  "dgdx": _jacobian(g, x), "dgdu": _jacobian(g, u)}
         return self._cache["jac"]
 
     def _dependencies(self, dx: sp.Matrix, du: sp.Matrix) -> tuple[tuple[Dependency, ...], ...]:
@@ -573,20 +654,21 @@ class SymbolicPlant:
     def _compiled(self, backend: str) -> dict[str, Callable]:
         key = ("numeric", backend)
         if key not in self._cache:
-            args = (list(self.state_symbols), list(self.input_symbols), list(self.parameter_symbols))
+            time = self.time if self.time is not None else sp.Dummy("t")
+            args = (time, list(self.state_symbols), list(self.input_symbols), list(self.parameter_symbols))
             jac = self.jacobian_expressions()
 
             def compile_(exprs: Sequence[sp.Expr]) -> Callable:
                 exprs = list(exprs)
                 if not exprs:
-                    return lambda x, u, p: []
+                    return lambda t, x, u, p: []
                 return sp.lambdify(args, exprs, modules=backend, cse=True, docstring_limit=0)
 
             def compile_matrix(m: sp.Matrix) -> tuple[Callable, int, int]:
                 return compile_(list(m)), m.rows, m.cols
 
             self._cache[key] = {
-                "f": compile_(self.derivative_expressions),
+                "f": compile_(self.evolution_expressions),
                 "g": compile_(self.output_expressions),
                 **{name: compile_matrix(m) for name, m in jac.items()},
             }
@@ -608,9 +690,11 @@ class SymbolicPlant:
 class NumericPlant:
     """Numeric f, g and Jacobians of a `SymbolicPlant` with bound parameters.
 
-    ``x`` is a sequence of ``n_states`` values, ``u`` the flat input sequence of
-    ``n_inputs`` values (port after port).  With the "math" backend the results
-    are lists (Jacobians: lists of rows); with "numpy" they are arrays.
+    ``x`` is a sequence of the model's state values (continuous or discrete), ``u`` the flat
+    input sequence of ``n_inputs`` values (port after port), ``t`` the time (used by models that
+    declare a time symbol).  With the "math" backend the results are lists (Jacobians: lists of
+    rows); with "numpy" they are arrays. The compiled functions themselves are ``_f(t, x, u, p)``
+    (derivatives or updates) and ``_g(t, x, u, p)`` (outputs).
     """
 
     def __init__(self, plant: SymbolicPlant, params: tuple[float, ...], backend: str) -> None:
@@ -641,17 +725,21 @@ class NumericPlant:
             return np.zeros(0)
         return np.stack(np.broadcast_arrays(*[np.asarray(v, dtype=float) for v in values]))
 
-    def derivatives(self, x: Sequence[float], u: Sequence[float] = ()) -> Any:
-        """dx/dt = f(x, u, p)."""
-        return self._vector(self._f(x, u, self.p))
+    def derivatives(self, x: Sequence[float], u: Sequence[float] = (), t: float = 0.0) -> Any:
+        """dx/dt = f(t, x, u, p) of a continuous model."""
+        return self._vector(self._f(t, x, u, self.p))
 
-    def outputs(self, x: Sequence[float], u: Sequence[float] = ()) -> Any:
-        """y = g(x, u, p), flat (port after port)."""
-        return self._vector(self._g(x, u, self.p))
+    def update(self, x: Sequence[float], u: Sequence[float] = (), t: float = 0.0) -> Any:
+        """x[k+1] = F(t_k, x[k], u, p) of a discrete model."""
+        return self._vector(self._f(t, x, u, self.p))
 
-    def _matrix(self, name: str, x: Sequence[float], u: Sequence[float]) -> Any:
+    def outputs(self, x: Sequence[float], u: Sequence[float] = (), t: float = 0.0) -> Any:
+        """y = g(t, x, u, p), flat (port after port)."""
+        return self._vector(self._g(t, x, u, self.p))
+
+    def _matrix(self, name: str, x: Sequence[float], u: Sequence[float], t: float = 0.0) -> Any:
         fn, rows, cols = self._jac[name]
-        flat = fn(x, u, self.p)
+        flat = fn(t, x, u, self.p)
         if self.backend == "math":
             return [list(flat[i * cols:(i + 1) * cols]) for i in range(rows)]
         if not flat:
@@ -659,24 +747,25 @@ class NumericPlant:
         stacked = self._vector(flat)
         return stacked.reshape((rows, cols) + stacked.shape[1:])
 
-    def dfdx(self, x: Sequence[float], u: Sequence[float] = ()) -> Any:
-        return self._matrix("dfdx", x, u)
+    def dfdx(self, x: Sequence[float], u: Sequence[float] = (), t: float = 0.0) -> Any:
+        return self._matrix("dfdx", x, u, t)
 
-    def dfdu(self, x: Sequence[float], u: Sequence[float] = ()) -> Any:
-        return self._matrix("dfdu", x, u)
+    def dfdu(self, x: Sequence[float], u: Sequence[float] = (), t: float = 0.0) -> Any:
+        return self._matrix("dfdu", x, u, t)
 
-    def dgdx(self, x: Sequence[float], u: Sequence[float] = ()) -> Any:
-        return self._matrix("dgdx", x, u)
+    def dgdx(self, x: Sequence[float], u: Sequence[float] = (), t: float = 0.0) -> Any:
+        return self._matrix("dgdx", x, u, t)
 
-    def dgdu(self, x: Sequence[float], u: Sequence[float] = ()) -> Any:
-        return self._matrix("dgdu", x, u)
+    def dgdu(self, x: Sequence[float], u: Sequence[float] = (), t: float = 0.0) -> Any:
+        return self._matrix("dgdu", x, u, t)
 
-    def linearize(self, x: Sequence[float], u: Sequence[float] = ()) -> tuple[np.ndarray, ...]:
+    def linearize(self, x: Sequence[float], u: Sequence[float] = (), t: float = 0.0) -> tuple[np.ndarray, ...]:
         """(A, B, C, D) = (df/dx, df/du, dg/dx, dg/du) at (x, u) as 2-D arrays."""
-        shapes = {"dfdx": (self.n_states, self.n_states), "dfdu": (self.n_states, self.n_inputs),
-                  "dgdx": (self.n_outputs, self.n_states), "dgdu": (self.n_outputs, self.n_inputs)}
+        nx = len(self.plant.state_symbols)
+        shapes = {"dfdx": (nx, nx), "dfdu": (nx, self.n_inputs),
+                  "dgdx": (self.n_outputs, nx), "dgdu": (self.n_outputs, self.n_inputs)}
         out = []
         for name, shape in shapes.items():
-            m = self._matrix(name, x, u)
+            m = self._matrix(name, x, u, t)
             out.append(np.asarray(m, dtype=float).reshape(shape))
         return tuple(out)

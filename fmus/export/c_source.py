@@ -17,6 +17,7 @@ from typing import Sequence
 import sympy as sp
 
 from blocks.symbolic import SymbolicPlant
+from blocks.symbolic.ccode import c_expression, c_statements
 
 from .identity import GENERATION_TOOL, TOKEN_PLACEHOLDER
 from .layout import Layout
@@ -60,11 +61,7 @@ def _c_double(value: float | None, default: str = "0.0") -> str:
 
 def _c_body(exprs: Sequence[sp.Expr], target: str, skip_zeros: bool) -> str:
     """C statements computing target[k] = exprs[k] with common sub-expressions hoisted, one per line."""
-    indexed = [(k, e) for k, e in enumerate(exprs) if not (skip_zeros and e == 0)]
-    replacements, reduced = sp.cse([e for _, e in indexed], symbols=sp.numbered_symbols("t"))
-    lines = [f"    const double {sp.ccode(sym)} = {sp.ccode(expr)};" for sym, expr in replacements]
-    lines += [f"    {target}[{k}] = {sp.ccode(expr)};" for (k, _), expr in zip(indexed, reduced)]
-    return "\n".join(lines)
+    return "\n".join(c_statements(exprs, target, skip_zeros))
 
 
 def model_sources(plant: SymbolicPlant, layout: Layout, has_cs: bool, has_me: bool) -> dict[str, str]:
@@ -97,7 +94,7 @@ def model_sources(plant: SymbolicPlant, layout: Layout, has_cs: bool, has_me: bo
 
     checks = []
     for con in plant.constraints:
-        condition = sp.ccode(con.condition.xreplace(to_c))
+        condition = c_expression(con.condition.xreplace(to_c))
         used = [(i, s) for i, s in enumerate(plant.parameter_symbols) if s in con.condition.free_symbols]
         fmt = ", ".join(f"{s.name}=%.17g" for _, s in used)
         text = f"plant '{plant.name}': parameters violate {con.text} ({fmt}): {con.message}"

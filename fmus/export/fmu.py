@@ -36,6 +36,11 @@ _HEADERS = {
 def resolve_plant(plant: SymbolicPlant | str) -> SymbolicPlant:
     """The plant itself, or the plant of that name in ``blocks.robots.models.PLANTS`` (ValueError if none)."""
     if isinstance(plant, SymbolicPlant):
+        if plant.is_discrete or plant.time is not None or not plant.n_states:
+            what = ("discrete states" if plant.is_discrete else "the time t in its equations"
+                    if plant.time is not None else "no continuous states")
+            raise ValueError(f"model '{plant.name}' has {what}: the exporter takes continuous models "
+                             "dx/dt = f(x, u, p), y = g(x, u, p) only")
         return plant
     if isinstance(plant, str):
         from blocks.robots.models import PLANTS
