@@ -332,6 +332,12 @@ class Block:
         """Discrete state after the sample hit at ``t``."""
         raise NotImplementedError(f"{type(self).__name__} has no discrete states")
 
+    def as_symbolic(self):
+        """This block's law as a :class:`~blocks.symbolic.SymbolicBlock` with the same ports and
+        values, if it has one (None otherwise): the master's C backend fuses such blocks into
+        generated C. A symbolic block returns itself."""
+        return None
+
     def do_step(self, t: float, h: float, u: tuple, slopes=None) -> None:
         """Advance a co-simulation block from ``t`` to ``t + h`` with inputs ``u`` held.
 

@@ -10,6 +10,14 @@ import numpy as np
 __all__ = ["Result"]
 
 
+def _table(compiled, rows) -> np.ndarray:
+    """Rows as one array, a column per scalar signal: 2-D blocks of rows (the C loop's logs) as they
+    are, a row of per-signal values (the Python loops') flattened."""
+    parts = [r if isinstance(r, np.ndarray) else
+             np.concatenate([np.asarray(v, dtype=float).ravel() for v in r]).reshape(1, -1) for r in rows]
+    return np.vstack(parts) if parts else np.zeros((0, sum(s.size for s in compiled.signals)))
+
+
 class Result:
     """``res.time`` (shape (n,)) and ``res["block.port"]`` (shape (n, size)).
 
@@ -28,10 +36,14 @@ class Result:
         order = {b: i for i, b in enumerate(compiled.order)}
         idx = list(range(len(compiled.signals))) if keep is None else keep
         idx.sort(key=lambda i: (order[compiled.signals[i].block], i))
+        table = _table(compiled, rows) if any(isinstance(r, np.ndarray) for r in rows) else None
+        offsets = np.cumsum([0] + [s.size for s in compiled.signals])
         sigs, units = {}, {}
         for i in idx:
             s = compiled.signals[i]
-            if rows:
+            if table is not None:
+                data = table[:, offsets[i]:offsets[i + 1]].copy()
+            elif rows:
                 data = np.array([r[i] for r in rows], dtype=float).reshape(len(rows), s.size)
             else:
                 data = np.zeros((0, s.size))

@@ -31,6 +31,11 @@ class Gain(Block):
         k = self.k
         return ([k * v for v in u[0]],)
 
+    def as_symbolic(self):
+        from ..symbolic.library import gain
+
+        return gain(self.output_port("y").size, self.k) if self.matrix is None else None
+
 
 class Sum(Block):
     """``y = s1 u1 + s2 u2 + ...`` with signs given as a string such as ``"+-"``."""
@@ -53,6 +58,11 @@ class Sum(Block):
         for s, ui in zip(self.signs[1:], u[1:]):
             acc = [a + s * v for a, v in zip(acc, ui)]
         return (acc,)
+
+    def as_symbolic(self):
+        from ..symbolic.library import signed_sum
+
+        return signed_sum(self.signs, self.output_port("y").size)
 
 
 class Product(Block):

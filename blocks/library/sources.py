@@ -23,6 +23,11 @@ class Constant(Block):
     def compute_outputs(self, t, x, u):
         return (self.value,)
 
+    def as_symbolic(self):
+        from ..symbolic.library import constant
+
+        return constant(len(self.value), self.output_port("y").unit, self.value)
+
 
 class Step(Block):
     """``y = before`` for ``t < t_step``, ``after`` from ``t_step`` on."""

@@ -67,6 +67,9 @@ class SymbolicBlock(Block):
     def initial_state(self):
         return self.x0.copy()
 
+    def as_symbolic(self):
+        return self
+
     def compute_outputs(self, t, x, u):
         y = self._g(t, () if x is None else x, self._u0 if u is None else self._flat(u), self.params_values)
         return tuple(y[a:b] for a, b in self._cuts)

@@ -8,12 +8,16 @@ printer: ``Piecewise`` as conditional expressions, ``Min``/``Max`` as ``fmin``/`
 
 from __future__ import annotations
 
+import re
 from typing import Sequence
 
 import sympy as sp
 from sympy.printing.c import C99CodePrinter
 
-__all__ = ["c_statements", "c_expression"]
+__all__ = ["c_statements", "c_expression", "render"]
+
+_PLACEHOLDER = re.compile(r"@([A-Z][A-Z0-9_]*)@")
+_NOTES_END = "end of template notes */\n"
 
 
 class _Printer(C99CodePrinter):
@@ -22,7 +26,7 @@ class _Printer(C99CodePrinter):
 
     def _print_sign(self, expr):
         a = self._print(expr.args[0])
-        return f"(double)(({a}) > 0) - (double)(({a}) < 0)"
+        return f"((double)(({a}) > 0) - (double)(({a}) < 0))"
 
 
 _PRINTER = _Printer()
@@ -33,13 +37,25 @@ def c_expression(expr) -> str:
     return _PRINTER.doprint(sp.sympify(expr))
 
 
-def c_statements(exprs: Sequence[sp.Expr], target: str, skip_zeros: bool = False, prefix: str = "t",
+def c_statements(exprs: Sequence[sp.Expr], target: str | Sequence[str], skip_zeros: bool = False, prefix: str = "t",
                  indent: str = "    ") -> list[str]:
-    """C statements computing ``target[k] = exprs[k]`` (``target`` may be a format string with
-    ``{k}``), common sub-expressions hoisted into locals named ``<prefix>0, <prefix>1, ...``."""
+    """C statements computing ``target[k] = exprs[k]`` (or ``target[k] = ...`` for a sequence of
+    destinations), common sub-expressions hoisted into locals ``<prefix>0, <prefix>1, ...``."""
+    places = [f"{target}[{k}]" for k in range(len(exprs))] if isinstance(target, str) else list(target)
     indexed = [(k, e) for k, e in enumerate(exprs) if not (skip_zeros and e == 0)]
     replacements, reduced = sp.cse([e for _, e in indexed], symbols=sp.numbered_symbols(prefix))
     lines = [f"{indent}const double {sym} = {c_expression(expr)};" for sym, expr in replacements]
-    place = target if "{k}" in target else target + "[{k}]"
-    lines += [f"{indent}{place.format(k=k)} = {c_expression(expr)};" for (k, _), expr in zip(indexed, reduced)]
+    lines += [f"{indent}{places[k]} = {c_expression(expr)};" for (k, _), expr in zip(indexed, reduced)]
     return lines
+
+
+def render(name: str, text: str, **values: str) -> str:
+    """A C template's ``text`` without its head comment (which ends with ``end of template notes */``),
+    each ``@NAME@`` replaced by ``values[NAME]``; ValueError if the placeholders and the values differ."""
+    _, found, body = text.partition(_NOTES_END)
+    if not found:
+        raise ValueError(f"template {name}: no head comment ending with {_NOTES_END.strip()!r}")
+    wanted = set(_PLACEHOLDER.findall(body))
+    if wanted != set(values):
+        raise ValueError(f"template {name}: placeholders {sorted(wanted)}, values given for {sorted(values)}")
+    return _PLACEHOLDER.sub(lambda match: values[match.group(1)], body)

@@ -53,6 +53,15 @@ class _Emitter:
         self.ns: dict = {"np": np}
         self.idx = {b: i for i, b in enumerate(c.blocks)}
         self.loops: dict[int, LoopSolver] = {}
+        self.native = c.native  # the fused C runs (diagrams.engine.native), or None
+        self.run_of = {}  # node -> its run, for the fused nodes
+        if self.native is not None:
+            prog = self.native
+            self.ns.update(X_=prog.X, S_=prog.S, DX_=prog.DX, ARGS_=prog.args, DERIVATIVES_=prog.derivatives)
+            for run, fn in zip(prog.source.runs, prog.run_functions):
+                self.ns[f"RUN{run.index}"] = fn
+                for node in run.nodes:
+                    self.run_of[node] = run
 
     # -- names -------------------------------------------------------------------------------
     def sig(self, b, p):
@@ -122,11 +131,46 @@ class _Emitter:
         args = "(" + "".join(self.sig(*s) + ", " for s in self.loops[k].ext) + ")"
         return [f"{outs}= loop{k}(t, x, {args})"]
 
+    def run_node(self, run):
+        """A run of fused blocks: the Python blocks' signals it reads into ``S_``, one C call, its
+        signals out of ``S_`` (:mod:`diagrams.engine.native`)."""
+        src, lines = self.native.source, []
+        if any(self.c.blocks[b].n_states for b in run.blocks):
+            lines.append(f"X_[:{self.c.n_states}] = x")
+        for sig in run.ext:
+            off = src.sig_offset[sig]
+            lines.append(f"S_[{off}:{off + self.c.signals[self.c.sig_index[sig]].size}] = {self.sig(*sig)}")
+        lines += [f"RUN{run.index}(t, *ARGS_)", "_v = S_.tolist()"]
+        for b, p in run.outs:
+            off = src.sig_offset[(b, p)]
+            lines.append(f"{self.sig(b, p)} = _v[{off}:{off + self.c.blocks[b].output_port(p).size}]")
+        return lines
+
+    def with_runs(self, needed):
+        """``needed`` grown by every block of a run one of them is in, and what those read."""
+        if self.native is None:
+            return needed
+        needed = set(needed)
+        while True:
+            grown = set(needed)
+            for run in self.native.source.runs:
+                if run.blocks & grown:
+                    grown |= run.blocks
+            grown |= self.upstream(grown)
+            if grown == needed:
+                return needed
+            needed = grown
+
     def body(self, in_stage, needed):
         """Every node in order (only those of the ``needed`` blocks, if given)."""
         lines = []
         for k, (comp, loop) in enumerate(self.c.components):
             if needed is not None and not any((b[1] if isinstance(b, tuple) else b) in needed for b in comp):
+                continue
+            run = self.run_of.get(comp[0]) if not loop else None
+            if run is not None:
+                if comp[0] == run.nodes[0]:
+                    lines += self.run_node(run)
                 continue
             if loop:
                 lines += self.loop_node(k, comp)
@@ -139,12 +183,24 @@ class _Emitter:
     def derivatives(self):
         """``dx``: every continuous block's derivatives, in the state vector's order."""
         c, lines, parts = self.c, [], []
+        fused = set(self.native.forms) if self.native is not None else set()
+        if fused & set(c.state_slice):
+            src = self.native.source
+            lines.append(f"X_[:{c.n_states}] = x")
+            for sig in src.derivative_ext:
+                off = src.sig_offset[sig]
+                lines.append(f"S_[{off}:{off + c.signals[c.sig_index[sig]].size}] = {self.sig(*sig)}")
+            lines += ["DERIVATIVES_(t, *ARGS_)", "_dx = DX_.tolist()"]
         for b in c.state_slice:
             blk = c.blocks[b]
             if blk.n_states:
                 i = self.idx[b]
-                self.ns[f"der{i}"] = blk.derivatives
-                lines.append(f"d{i} = der{i}(t, {self.xs(b)}, {self.inputs_of(b)})")
+                if b in fused:
+                    a, e = c.state_slice[b]
+                    lines.append(f"d{i} = _dx[{a}:{e}]")
+                else:
+                    self.ns[f"der{i}"] = blk.derivatives
+                    lines.append(f"d{i} = der{i}(t, {self.xs(b)}, {self.inputs_of(b)})")
                 parts.append((b, i))
         if not parts:
             lines.append("dx = EMPTY")
@@ -195,7 +251,7 @@ class _Emitter:
     # -- the functions -------------------------------------------------------------------------
     def input_function(self, fname, targets):
         """``fname(t, x)``: the targets' input tuples, discrete outputs held (as in a stage)."""
-        need = self.upstream(targets)
+        need = self.with_runs(self.upstream(targets))
         ret = "(" + "".join(self.inputs_of(b) + ", " for b in targets) + ")"
         return ([f"def {fname}(t, x):"] + _indent(self.held(need, targets) + self.body(True, need))
                 + [f"    return {ret}", ""])
@@ -213,7 +269,7 @@ class _Emitter:
     def stage_body(self):
         """A stage: everything upstream of a continuous state's inputs, and those blocks."""
         continuous = [b for b in self.c.blocks if self.c.blocks[b].n_states]
-        needed = self.upstream(continuous) | set(continuous)
+        needed = self.with_runs(self.upstream(continuous) | set(continuous))
         return self.held(needed) + self.body(True, needed) + self.derivatives()
 
     def rk4_step(self, stage_body):

@@ -27,6 +27,7 @@ from .codegen import generate
 from . import firstcheck
 from .loops import LoopSolver
 from .cosim import COUPLINGS, EXTRAPOLATIONS, Coupling
+from .backend import BACKENDS, choose_backend
 
 __all__ = ["Compiled", "compile_diagram", "ARRAY_MODE_STATES"]
 
@@ -60,7 +61,7 @@ class Compiled:
     """A diagram flattened, ordered and turned into its step functions."""
 
     def __init__(self, diagram: Diagram, dt: float, coupling: str = "gauss-seidel", extrapolation: str = "hold",
-                 cosim_iterations: int = 1, cosim_tolerance: float = 1e-10):
+                 cosim_iterations: int = 1, cosim_tolerance: float = 1e-10, backend: str = "python"):
         if not isinstance(diagram, Diagram):
             raise DiagramError(f"simulate needs a Diagram, got {type(diagram).__name__}")
         flat = flatten(diagram)
@@ -74,6 +75,7 @@ class Compiled:
         self._validate()
         self._layout()
         self._order()
+        self.backend, self.native = choose_backend(self, backend)
         self._generate()
 
     # -- checks and layout ---------------------------------------------------------
@@ -202,6 +204,8 @@ class Compiled:
         run whose last master step is shortened to end there) co-simulation steps end there too."""
         for b, blk in self.blocks.items():
             blk.start(t0)
+        if self.native is not None:
+            self.native.load_parameters()
         firstcheck.arm(self.ns, self.checks)
         for solver in self.loop_solvers:
             solver.fresh = True
@@ -232,12 +236,16 @@ class Compiled:
 
 
 def compile_diagram(diagram: Diagram, dt: float, coupling: str = "gauss-seidel", extrapolation: str = "hold",
-                    cosim_iterations: int = 1, cosim_tolerance: float = 1e-10) -> Compiled:
+                    cosim_iterations: int = 1, cosim_tolerance: float = 1e-10, backend: str = "python") -> Compiled:
     """Flatten, validate, order and generate code for ``diagram`` at master step ``dt``.
 
     ``coupling``, ``extrapolation`` and ``cosim_iterations`` (tolerance ``cosim_tolerance``) say
-    how co-simulation blocks step (:mod:`diagrams.engine.cosim`).
+    how co-simulation blocks step (:mod:`diagrams.engine.cosim`). ``backend`` (``"python"``,
+    ``"c"`` or ``"auto"``) says whether the symbolic blocks are fused into generated C
+    (:mod:`diagrams.engine.backend`).
     """
+    if backend not in BACKENDS:
+        raise DiagramError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
     if not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0):
         raise DiagramError(f"master step dt = {dt!r} must be a positive number of seconds")
     if coupling not in COUPLINGS:
@@ -246,4 +254,4 @@ def compile_diagram(diagram: Diagram, dt: float, coupling: str = "gauss-seidel",
         raise DiagramError(f"unknown extrapolation {extrapolation!r}; choose one of {', '.join(EXTRAPOLATIONS)}")
     if not (isinstance(cosim_iterations, int) and cosim_iterations >= 1):
         raise DiagramError(f"cosim_iterations = {cosim_iterations!r} must be an integer >= 1")
-    return Compiled(diagram, float(dt), coupling, extrapolation, cosim_iterations, float(cosim_tolerance))
+    return Compiled(diagram, float(dt), coupling, extrapolation, cosim_iterations, float(cosim_tolerance), backend)

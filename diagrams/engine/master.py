@@ -38,6 +38,7 @@ from ..results import Result
 from .codegen import END
 from .compile import Compiled, compile_diagram
 from .events import fixed_step_hybrid, has_events, scipy_hybrid
+from .native.loop import native_fixed_step
 from .run import RunSpec
 
 __all__ = ["simulate", "FIXED_STEP", "SCIPY_METHODS"]
@@ -49,7 +50,8 @@ SCIPY_METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
 def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver: str = "rk4",
              log_interval: float | None = None, signals=None, rtol: float = 1e-8,
              atol: float = 1e-10, coupling: str = "gauss-seidel", extrapolation: str = "hold",
-             cosim_iterations: int = 1, cosim_tolerance: float = 1e-10, progress=None) -> Result:
+             cosim_iterations: int = 1, cosim_tolerance: float = 1e-10, progress=None,
+             backend: str = "python") -> Result:
     """Run ``diagram`` from ``t0`` to ``t_end`` with master step ``dt``.
 
     If ``t_end - t0`` is not a multiple of ``dt`` the run ends with one shorter step to ``t_end``
@@ -66,11 +68,17 @@ def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver:
     Hybrid blocks (model-exchange FMUs) have their events handled (:mod:`diagrams.engine.events`).
     ``progress(t, t_end)``, if given, is called as the run advances (about 100 times, at logged
     points; it costs nothing when not given).
+
+    ``backend``: ``"python"`` (every block's own Python), ``"c"`` (the blocks written as equations
+    fused into generated C, built once and cached; where every block is fused and the solver is
+    ``"rk4"`` or ``"euler"`` the whole stepping loop runs in C) or ``"auto"`` (C where a compiler is
+    found, else Python with a one-line notice), :mod:`diagrams.engine.backend`. A diagram already
+    compiled keeps the backend it was compiled with.
     """
     if solver not in FIXED_STEP + SCIPY_METHODS:
         raise DiagramError(f"unknown solver {solver!r}; choose one of {', '.join(FIXED_STEP + SCIPY_METHODS)}")
     compiled = diagram if isinstance(diagram, Compiled) else compile_diagram(
-        diagram, dt, coupling, extrapolation, cosim_iterations, cosim_tolerance)
+        diagram, dt, coupling, extrapolation, cosim_iterations, cosim_tolerance, backend)
     dt = compiled.dt
     span = float(t_end) - float(t0)
     if not span > 0:
@@ -89,6 +97,8 @@ def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver:
             x = compiled.reset(float(t0), float(t_end) if h_last else None)
             if compiled.hybrid and has_events(compiled):
                 loop = fixed_step_hybrid if solver in FIXED_STEP else scipy_hybrid
+            elif compiled.native is not None and compiled.native.whole and solver in FIXED_STEP:
+                loop = native_fixed_step
             else:
                 loop = _fixed_step if solver in FIXED_STEP else _scipy
             failure = loop(RunSpec(compiled, x, float(t0), dt, n, every, solver, rtol, atol, rows, times,

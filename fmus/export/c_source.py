@@ -10,14 +10,13 @@ in each template's head comment and implemented by :func:`render`.
 from __future__ import annotations
 
 import math
-import re
 from importlib.resources import files
 from typing import Sequence
 
 import sympy as sp
 
 from blocks.symbolic import SymbolicPlant
-from blocks.symbolic.ccode import c_expression, c_statements
+from blocks.symbolic.ccode import c_expression, c_statements, render as render_template
 
 from .identity import GENERATION_TOOL, TOKEN_PLACEHOLDER
 from .layout import Layout
@@ -26,20 +25,11 @@ __all__ = ["render", "model_sources", "runtime_source", "RUNTIME_FILES"]
 
 #: the FMI API file of each version (in sources/ of the FMU)
 RUNTIME_FILES = {"2.0": "fmi2.c", "3.0": "fmi3.c"}
-_PLACEHOLDER = re.compile(r"@([A-Z][A-Z0-9_]*)@")
-_NOTES_END = "end of template notes */\n"
 
 
 def render(template: str, **values: str) -> str:
     """The template ``templates/<template>`` without its head comment, each ``@NAME@`` replaced by ``values[NAME]``."""
-    text = (files(__package__) / "templates" / template).read_text(encoding="utf-8")
-    _, found, body = text.partition(_NOTES_END)
-    if not found:
-        raise ValueError(f"template {template}: no head comment ending with {_NOTES_END.strip()!r}")
-    wanted = set(_PLACEHOLDER.findall(body))
-    if wanted != set(values):
-        raise ValueError(f"template {template}: placeholders {sorted(wanted)}, values given for {sorted(values)}")
-    return _PLACEHOLDER.sub(lambda match: values[match.group(1)], body)
+    return render_template(template, (files(__package__) / "templates" / template).read_text(encoding="utf-8"), **values)
 
 
 def runtime_source(version: str) -> str:

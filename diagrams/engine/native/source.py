@@ -1,0 +1,184 @@
+"""The C source of a compiled diagram's fused symbolic blocks.
+
+Every block whose law has equations (a :class:`~blocks.symbolic.SymbolicBlock`, or a block whose
+``as_symbolic()`` gives one) and that is neither sampled nor in an algebraic loop is *fused*.
+Consecutive fused nodes of the feedthrough order form a *run*: one C function evaluating their
+outputs (and the derivatives of their continuous states), common subexpressions shared within
+each block's outputs and derivatives. The sympy symbols of a block are mapped onto the arrays of
+``templates/fused.c``: its states onto ``X`` at the block's state offset, its inputs onto the
+``S`` entries of the signals wired to them, its parameters onto ``P`` (values passed at run
+time: a sweep over a gain does not change the source, so it does not rebuild), ``time`` onto ``t``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from importlib.resources import files
+
+import sympy as sp
+
+from blocks.symbolic.ccode import c_statements, render
+
+__all__ = ["FusedSource", "fusable_forms"]
+
+PRE = "pre"  # the tag of compile's input-free output nodes: (PRE, block)
+DERIVATIVES = "derivatives"  # the derivatives of a block, after every output is known
+
+
+def fusable_forms(compiled) -> dict:
+    """{block name: its SymbolicBlock form} of the blocks that can be fused."""
+    looped = {b[1] if isinstance(b, tuple) else b for comp, loop in compiled.components if loop for b in comp}
+    forms = {}
+    for b, blk in compiled.blocks.items():
+        if b in compiled.timing or blk.hybrid or blk.cosim or b in looped:
+            continue
+        form = blk.as_symbolic()
+        if form is not None:
+            forms[b] = form
+    return forms
+
+
+@dataclass
+class Run:
+    """Consecutive fused nodes: their C function ``run<index>``, the signals it reads that Python
+    blocks produce (``ext``), the signals it produces (``outs``)."""
+
+    index: int
+    nodes: list = field(default_factory=list)
+    ext: list = field(default_factory=list)
+    outs: list = field(default_factory=list)
+
+    @property
+    def blocks(self) -> set:
+        return {n[1] if isinstance(n, tuple) else n for n in self.nodes}
+
+
+class FusedSource:
+    """The runs of ``compiled``'s fused blocks and their C text (``text``)."""
+
+    def __init__(self, compiled, forms: dict):
+        self.c, self.forms = compiled, forms
+        self.sig_offset, n = {}, 0
+        for s in compiled.signals:
+            self.sig_offset[(s.block, s.port)] = n
+            n += s.size
+        self.n_signals = n
+        self.param_offset, n = {}, 0
+        for b, form in forms.items():
+            self.param_offset[b] = n
+            n += len(form.params_values)
+        self.params = [v for form in forms.values() for v in form.params_values]
+        self.runs = self._runs()
+        self.whole = (len(self.runs) == 1 and set(forms) == set(compiled.blocks)) or not compiled.blocks
+        self.text = self._text()
+
+    def _runs(self) -> list[Run]:
+        runs, current = [], None
+        for comp, loop in self.c.components:
+            node = comp[0]
+            b = node[1] if isinstance(node, tuple) else node
+            if loop or b not in self.forms:
+                current = None
+                continue
+            if current is None:
+                current = Run(len(runs))
+                runs.append(current)
+            current.nodes.append(node)
+        for run in runs:
+            inside = run.blocks
+            for node in run.nodes:
+                b = node[1] if isinstance(node, tuple) else node
+                ports = self._ports(node)
+                run.outs += [(b, p) for p in ports]
+                blk = self.c.blocks[b]
+                read = {i for p in ports for i in blk.output_dependencies(p)}
+                for port in blk.inputs:
+                    if port.name not in read:
+                        continue
+                    src = self.c.connections[(b, port.name)]
+                    if src[0] not in self.forms and src not in run.ext:
+                        run.ext.append(src)
+            del inside
+        return runs
+
+    @property
+    def derivative_ext(self) -> list:
+        """The signals of Python blocks that the fused blocks' derivatives read."""
+        ext = []
+        for b, form in self.forms.items():
+            if form.n_states:
+                for port in self.c.blocks[b].inputs:
+                    src = self.c.connections[(b, port.name)]
+                    if src[0] not in self.forms and src not in ext:
+                        ext.append(src)
+        return ext
+
+    def _ports(self, node) -> list[str]:
+        """The output ports a node evaluates: the input-free ones ahead (PRE), the others after."""
+        if isinstance(node, tuple):
+            return list(self.c.pre[node[1]])
+        b = node
+        pre = set(self.c.pre.get(b, ()))
+        return [p.name for p in self.c.blocks[b].outputs if p.name not in pre]
+
+    def _node_code(self, node, k: int, b: str | None = None) -> list[str]:
+        """The C statements of one node: its outputs (or, ``node`` = DERIVATIVES, block ``b``'s derivatives)."""
+        b = b if node == DERIVATIVES else node[1] if isinstance(node, tuple) else node
+        form, blk = self.forms[b], self.c.blocks[b]
+        model = form.model
+        mapping = {}
+        if model.time is not None:
+            mapping[model.time] = sp.Symbol("t")
+        if form.n_states:
+            a = self.c.state_slice[b][0]
+            mapping.update({s: sp.Symbol(f"X[{a + i}]") for i, s in enumerate(model.state_symbols)})
+        for port, mport in zip(blk.inputs, model.inputs):
+            src = self.c.connections[(b, port.name)]
+            off = self.sig_offset[src]
+            mapping.update({s: sp.Symbol(f"S[{off + e}]") for e, s in enumerate(mport.symbols)})
+        po = self.param_offset[b]
+        mapping.update({s: sp.Symbol(f"P[{po + i}]") for i, s in enumerate(model.parameter_symbols)})
+        exprs, targets = [], []
+        for port in self._ports(node) if node != DERIVATIVES else ():
+            off = self.sig_offset[(b, port)]
+            mport = next(p for p in model.outputs if p.name == port)
+            for e, expr in enumerate(mport.expressions):
+                exprs.append(expr)
+                targets.append(f"S[{off + e}]")
+        if node == DERIVATIVES:
+            exprs, targets = [], []
+            a = self.c.state_slice[b][0]
+            for i, expr in enumerate(model.derivative_expressions):
+                exprs.append(expr)
+                targets.append(f"DX[{a + i}]")
+        if not exprs:
+            return []
+        exprs = [sp.sympify(e).xreplace(mapping) for e in exprs]
+        body = c_statements(exprs, targets, prefix=f"w{k}_", indent="        ")
+        what = f"{b}: {type(blk).__name__}" + (" (input-free outputs)" if isinstance(node, tuple) else
+                                               " (derivatives)" if node == DERIVATIVES else "")
+        return [f"    {{ /* {what.replace('*/', '* /')} */"] + body + ["    }"]
+
+    def _text(self) -> str:
+        runs_c, k = [], 0
+        every = []
+        for run in self.runs:
+            body = []
+            for node in run.nodes:
+                body += self._node_code(node, k)
+                k += 1
+            every += body
+            runs_c += [f"void run{run.index}(double t, const double *X, const double *P, double *S, double *DX)",
+                       "{", *body, "}", ""]
+        derivs = []
+        for b, form in self.forms.items():
+            if form.n_states:
+                derivs += self._node_code(DERIVATIVES, k, b)
+                k += 1
+        every += derivs
+        runs_c += ["void derivatives(double t, const double *X, const double *P, double *S, double *DX)",
+                   "{", *derivs, "}", ""]
+        template = files(__package__) / "templates" / "fused.c"
+        return render("fused.c", template.read_text(encoding="utf-8"), NX=str(max(self.c.n_states, 1)),
+                      NS=str(max(self.n_signals, 1)), RUNS="\n".join(runs_c),
+                      EVAL="\n".join(every) if self.whole else "    (void)t; (void)X; (void)P; (void)S; (void)DX;")

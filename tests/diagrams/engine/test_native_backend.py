@@ -1,0 +1,176 @@
+"""The C backend: symbolic blocks fused into generated C, against the Python backend."""
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from blocks import Block, Constant, Gain, Port, Sum
+from blocks.symbolic import Input, Output, State, SymbolicBlock, SymbolicParameter, SymbolicPlant
+from diagrams import Diagram, DiagramError, SimulationError, compile_diagram, simulate
+from diagrams.engine import backend as backend_module
+from diagrams.engine.backend import NativeBackendWarning
+from diagrams.engine.native import find_compiler
+
+try:
+    find_compiler()
+except Exception as exc:  # noqa: BLE001
+    pytest.skip(f"no C compiler: {exc}", allow_module_level=True)
+
+x, v, u, k, c, a = sp.symbols("x v u k c a")
+t = sp.Symbol("t")
+
+
+def oscillator(name="osc"):
+    return SymbolicPlant(name, "mass-spring-damper", states=[State(x, 1.0), State(v, 0.0)],
+                         inputs=[Input("F", [u])], outputs=[Output("pos", [x]), Output("vel", [v])],
+                         parameters=[SymbolicParameter(k, 4.0, min=0.0), SymbolicParameter(c, 0.1, min=0.0)],
+                         derivatives=[v, -k * x - c * v + u])
+
+
+def controller():
+    """A saturated PD law with time in it: Piecewise, Max/Min, sign and a power."""
+    e = sp.Symbol("e")
+    law = sp.Max(-2, sp.Min(2, -a * e - sp.sign(e) * sp.Abs(e) ** sp.Rational(7, 9))) + 0.1 * sp.sin(3 * t)
+    return SymbolicPlant("pd", "saturated law", inputs=[Input("e", [e])], outputs=[Output("F", [law])],
+                         parameters=[SymbolicParameter(a, 1.5)], time=t)
+
+
+def loop_diagram(k_value=4.0):
+    d = Diagram("loop")
+    d.add("m", SymbolicBlock(oscillator(), k=k_value))
+    d.add("ctrl", SymbolicBlock(controller()))
+    d.add("ref", Constant(0.25))
+    d.add("err", Sum("+-"))
+    d.connect("m.pos", "err.u1")
+    d.connect("ref.y", "err.u2")
+    d.connect("err.y", "ctrl.e")
+    d.connect("ctrl.F", "m.F")
+    return d
+
+
+def same(r1, r2, rel=0.0):
+    assert np.array_equal(r1.time, r2.time)
+    for name in r1.names:
+        if rel == 0.0:
+            assert np.array_equal(r1[name], r2[name]), name
+        else:
+            assert np.allclose(r1[name], r2[name], rtol=rel, atol=rel), name
+
+
+@pytest.mark.parametrize("solver", ["rk4", "euler"])
+def test_a_wholly_fused_diagram_runs_in_c_to_the_bit(solver):
+    d = loop_diagram()
+    compiled = compile_diagram(d, 1e-3, backend="c")
+    assert compiled.backend == "c" and compiled.native.whole
+    assert sorted(compiled.native.fused) == ["ctrl", "err", "m", "ref"]
+    same(simulate(d, 3.0, 1e-3, solver=solver), simulate(compiled, 3.0, 1e-3, solver=solver))
+
+
+def test_log_interval_and_a_shortened_last_step_as_in_python():
+    d = loop_diagram()
+    r_py = simulate(d, 2.0005, 1e-3, log_interval=0.01)
+    r_c = simulate(d, 2.0005, 1e-3, log_interval=0.01, backend="c")
+    assert r_c.time[-1] == 2.0005 and r_c.time[-2] == pytest.approx(2.0)
+    same(r_py, r_c)
+
+
+class PyGain(Block):
+    """A Python block (no equations) between fused ones."""
+    inputs = (Port("u"),)
+    outputs = (Port("y"),)
+
+    def compute_outputs(self, t, x, u):
+        return ([0.5 * u[0][0] + 0.01 * math.cos(t)],)
+
+
+def test_mixed_diagram_calls_the_fused_runs_around_a_python_block():
+    d2 = Diagram("mixed")
+    d2.add("m", SymbolicBlock(oscillator()))
+    d2.add("ctrl", SymbolicBlock(controller()))
+    d2.add("py", PyGain())
+    d2.add("g", Gain(2.0))
+    d2.connect("m.pos", "g.u")
+    d2.connect("g.y", "ctrl.e")
+    d2.connect("ctrl.F", "py.u")
+    d2.connect("py.y", "m.F")
+    compiled = compile_diagram(d2, 1e-3, backend="c")
+    assert compiled.backend == "c" and not compiled.native.whole
+    assert len(compiled.native.source.runs) == 1 and "py" not in compiled.native.fused
+    for solver in ("rk4", "RK45"):
+        same(simulate(d2, 2.0, 1e-3, solver=solver), simulate(compiled, 2.0, 1e-3, solver=solver),
+             rel=0.0 if solver == "rk4" else 1e-12)
+
+
+def test_a_parameter_change_reuses_the_library_and_changes_the_result(tmp_path, monkeypatch):
+    monkeypatch.setenv("DIAGRAMS_CACHE", str(tmp_path))
+    from diagrams.engine.native import compiler
+    monkeypatch.setattr(compiler, "_LOADED", {})
+    first = compile_diagram(loop_diagram(4.0), 1e-3, backend="c")
+    second = compile_diagram(loop_diagram(9.0), 1e-3, backend="c")
+    assert first.native.built and not second.native.built
+    assert len(list(tmp_path.glob("*.so"))) == 1
+    r4, r9 = simulate(first, 1.0, 1e-3), simulate(second, 1.0, 1e-3)
+    same(r9, simulate(loop_diagram(9.0), 1.0, 1e-3))
+    assert not np.allclose(r4["m.pos"], r9["m.pos"])
+    changed = Diagram("changed")
+    changed.add("m", SymbolicBlock(SymbolicPlant("osc", "stiffer", states=[State(x, 1.0)], outputs=[Output("pos", [x])],
+                                                 derivatives=[-2 * x])))
+    assert compile_diagram(changed, 1e-3, backend="c").native.built  # another equation: another library
+
+
+def test_a_non_finite_state_is_named_with_the_result_kept():
+    blow = SymbolicPlant("blow", "dx/dt = x^2", states=[State(x, 1.0)], outputs=[Output("y", [x])],
+                         derivatives=[x ** 2])
+    d = Diagram("blow")
+    d.add("b", SymbolicBlock(blow))
+    errors = {}
+    for be in ("python", "c"):
+        with pytest.raises(SimulationError) as info:
+            simulate(d, 2.0, 1e-2, backend=be)
+        errors[be] = info.value
+    # Python's float arithmetic raises OverflowError where C gives inf: both name the block and keep
+    # the result before it; C names the signal and the port as well
+    assert str(errors["python"]).startswith("block 'b' (SymbolicBlock) raised OverflowError")
+    assert str(errors["c"]) == ("non-finite value in signal 'b.y' at t = 1.03 s (block 'b', port 'y'); "
+                                "result kept up to t = 1.02 s")
+    r_py, r_c = errors["python"].result, errors["c"].result
+    n = len(r_py.time)
+    assert np.array_equal(r_py["b.y"], r_c["b.y"][:n]) and r_c.time[-1] == pytest.approx(1.02)
+
+
+def test_no_compiler_auto_falls_back_with_one_notice_and_c_refuses(monkeypatch):
+    monkeypatch.setenv("DIAGRAMS_CC", "no-such-compiler")
+    monkeypatch.setattr(backend_module, "_warned", False)
+    with pytest.warns(NativeBackendWarning, match=r"C backend unavailable \(\$DIAGRAMS_CC = 'no-such-compiler' is "
+                                                  r"not a program on the PATH\): running the diagram in Python"):
+        r = simulate(loop_diagram(), 1.0, 1e-3, backend="auto")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert compile_diagram(loop_diagram(), 1e-3, backend="auto").backend == "python"  # said once
+    monkeypatch.delenv("DIAGRAMS_CC")
+    same(r, simulate(loop_diagram(), 1.0, 1e-3, backend="c"))
+    monkeypatch.setenv("DIAGRAMS_CC", "no-such-compiler")
+    with pytest.raises(DiagramError, match="backend 'c': \\$DIAGRAMS_CC = 'no-such-compiler' is not a program"):
+        compile_diagram(loop_diagram(), 1e-3, backend="c")
+
+
+def test_unknown_backend_is_refused():
+    with pytest.raises(DiagramError, match="unknown backend 'fortran'; choose one of auto, c, python"):
+        simulate(loop_diagram(), 1.0, 1e-3, backend="fortran")
+
+
+def test_sampled_and_python_blocks_stay_in_python():
+    acc = SymbolicPlant("acc", "x[k+1] = x[k] + u", inputs=[Input("u", [u])], outputs=[Output("y", [x])],
+                        discrete_states=[State(x, 0.0)], updates=[x + u], sample_time=0.01)
+    d = Diagram("sampled")
+    d.add("one", Constant(1.0))
+    d.add("acc", SymbolicBlock(acc))
+    d.add("py", PyGain())
+    d.connect("one.y", "acc.u")
+    d.connect("acc.y", "py.u")
+    compiled = compile_diagram(d, 1e-3, backend="c")
+    assert compiled.native.fused == ["one"]
+    same(simulate(d, 0.5, 1e-3), simulate(compiled, 0.5, 1e-3))
