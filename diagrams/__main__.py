@@ -19,6 +19,12 @@ def _show_time(variant: str, t: float, t_end: float) -> None:
     print(f"\r  {variant}: t = {t:.6g} of {t_end:g} s", end=end, file=sys.stderr, flush=True)
 
 
+def _backend_option(parser) -> None:
+    parser.add_argument("--backend", choices=("auto", "c", "python"), default="auto",
+                        help="evaluate the blocks written as equations in fused generated C ('c'), in Python "
+                             "('python'), or in C where a compiler is found ('auto', the default)")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m diagrams", description=__doc__)
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -31,10 +37,12 @@ def main(argv=None) -> int:
     run.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                      help="override a scenario parameter (repeatable)")
     run.add_argument("--no-figures", action="store_true")
+    _backend_option(run)
     sub.add_parser("bench", help="print the benchmarks")
     rep = sub.add_parser("reproduce", help="run every thesis scenario and write DIR/REPORT.md")
     rep.add_argument("--out", required=True, help="output folder")
     rep.add_argument("--only", action="append", default=None, metavar="NAME", help="run only these scenarios")
+    _backend_option(rep)
     drw = sub.add_parser("draw", help="write a scenario's wiring as DOT (SVG/PNG with Graphviz)")
     drw.add_argument("name")
     drw.add_argument("--out", required=True, help="FILE.dot, FILE.svg, FILE.png or FILE.pdf")
@@ -53,6 +61,7 @@ def main(argv=None) -> int:
     swp.add_argument("--workers", type=int, default=None, metavar="N",
                      help="worker processes of the local cluster (default: one per core)")
     swp.add_argument("--save-results", action="store_true", help="also write each run's result CSVs")
+    _backend_option(swp)
     ssum = sub.add_parser("sweep-summary", help="rebuild a sweep folder's summary from its run files")
     ssum.add_argument("out", metavar="DIR")
     args = ap.parse_args(argv)
@@ -71,12 +80,12 @@ def main(argv=None) -> int:
             out = scenarios.run_scenario(args.name, scenarios.parse_overrides(args.set), args.out,
                                          figures=not args.no_figures,
                                          progress=lambda v: print(f"  {v} done", flush=True),
-                                         on_time=_show_time)
+                                         on_time=_show_time, backend=args.backend)
             print(f"{args.name}: wrote {len(out['files'])} files to {args.out}")
         elif args.cmd == "reproduce":
             from .scenarios.report import reproduce
 
-            print(f"wrote {reproduce(args.out, args.only)}")
+            print(f"wrote {reproduce(args.out, args.only, backend=args.backend)}")
         elif args.cmd == "draw":
             from .draw import check_target, draw
 
@@ -100,7 +109,7 @@ def main(argv=None) -> int:
             try:
                 out = sweep(args.name, args.out, parse_grid(args.grid), args.seeds,
                             scenarios.parse_overrides(args.set), scheduler=args.scheduler, workers=args.workers,
-                            save_results=args.save_results, progress=True)
+                            save_results=args.save_results, progress=True, backend=args.backend)
             except KeyboardInterrupt:
                 print(f"interrupted; run the same command again to resume the sweep in {args.out}", file=sys.stderr)
                 return 130

@@ -46,14 +46,16 @@ def _pose_output(x, y, th) -> Output:
                   description=("pose x (2.2)", "pose y (2.2)", "pose theta (2.2)"))
 
 
-def unicycle(d: float = 0.0) -> SymbolicPlant:
+def unicycle(d: float = 0.0, velocity_port: bool = False) -> SymbolicPlant:
     """Nonholonomic kinematics (2.2): q' = J(q) [v, w]^T.
 
     x' = v cos(theta) - d w sin(theta),  y' = v sin(theta) + d w cos(theta),
     theta' = w.  Inputs: linear velocity v (m/s) and angular velocity w (rad/s);
     output the pose q = [x, y, theta].  d (m) is the distance from the rear axle
     to the point (x, y) that the model tracks (the constraint (2.1)); d = 0 is
-    the plain unicycle.  The thesis uses d = 0.1 m in 2.5.
+    the plain unicycle.  The thesis uses d = 0.1 m in 2.5.  ``velocity_port=True`` takes
+    both velocities through one input port U = [v, w] (the ports of the fast copy
+    :class:`blocks.robots.unicycle.Unicycle`).
     """
     (x, y, th), states = _pose()
     v, w = sp.symbols("v w", real=True)
@@ -62,8 +64,9 @@ def unicycle(d: float = 0.0) -> SymbolicPlant:
         name="unicycle",
         description="Nonholonomic unicycle kinematics with look-ahead distance d, thesis eq. (2.2)",
         states=states,
-        inputs=[Input("v", [v], 0.0, "m/s", "linear velocity nu"),
-                Input("w", [w], 0.0, "rad/s", "angular velocity omega")],
+        inputs=([Input("U", [v, w], 0.0, ("m/s", "rad/s"), ("linear velocity nu", "angular velocity omega"))]
+                if velocity_port else [Input("v", [v], 0.0, "m/s", "linear velocity nu"),
+                                       Input("w", [w], 0.0, "rad/s", "angular velocity omega")]),
         outputs=[_pose_output(x, y, th)],
         parameters=[SymbolicParameter(dd, d, "m", 0.0, _INF, "distance d between the rear axle and the tracked point (2.1)")],
         derivatives=_kinematics(th, v, w, dd),

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
+from functools import cache
 from math import cos, sin
-
 
 from ..core import Block, Parameter, Port, as_vector, check_parameter
 from ..units import POSE, VELOCITY
@@ -11,11 +11,20 @@ from ..units import POSE, VELOCITY
 __all__ = ["Unicycle"]
 
 
+@cache
+def _model():
+    from .models import unicycle
+
+    return unicycle(velocity_port=True)
+
+
 class Unicycle(Block):
     """Unicycle kinematics with look-ahead distance ``d`` (2.2); ``d = 0`` gives (4.2).
 
     ``dx/dt = v cos(theta) - d w sin(theta)``, ``dy/dt = v sin(theta) + d w cos(theta)``,
-    ``dtheta/dt = w``; the output is the pose ``q = [x, y, theta]``.
+    ``dtheta/dt = w``; the output is the pose ``q = [x, y, theta]``. A fast Python copy of
+    :func:`blocks.robots.models.unicycle` (tied to it by ``tests/blocks/robots/test_fast_copies.py``),
+    which is what the C backend fuses (:meth:`as_symbolic`).
     """
 
     d = Parameter(0.0, "m", low=0.0)
@@ -30,6 +39,11 @@ class Unicycle(Block):
 
     def initial_state(self):
         return self.q0.copy()
+
+    def as_symbolic(self):
+        from ..symbolic import SymbolicBlock
+
+        return SymbolicBlock(_model(), x0=self.q0, d=self.d)
 
     def derivatives(self, t, x, u):
         v, w = u[0]

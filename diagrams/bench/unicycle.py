@@ -3,7 +3,9 @@
 The master's cost against hand-written loops of the same closed loop: a unicycle
 (x' = v cos th, y' = v sin th, th' = w) tracking a point on the unit circle with
 e = R(th)(q_r - q); v = v_r cos e_th + 2 e_x; w = w_r + v_r (5 e_y + 2 sin e_th),
-from q0 = (0.5, -0.5, 0), T = 20 s, RK4, dt = 1 ms, run three ways in one process.
+from q0 = (0.5, -0.5, 0), T = 20 s, RK4, dt = 1 ms, run in one process as a diagram (Python
+backend, and C backend: the blocks' equations fused into generated C, the loop in C) and as
+hand-written pure-Python and numpy loops.
 """
 
 from __future__ import annotations
@@ -83,10 +85,10 @@ def numpy_loop(t_end=20.0, dt=1e-3):
     return q
 
 
-def diagram_run(t_end=20.0, dt=1e-3):
+def diagram_run(t_end=20.0, dt=1e-3, backend="python"):
     from ..engine import simulate
 
-    res = simulate(unicycle_diagram(), t_end=t_end, dt=dt, log_interval=dt)
+    res = simulate(unicycle_diagram(), t_end=t_end, dt=dt, log_interval=dt, backend=backend)
     return res["robot.q"][-1]
 
 
@@ -101,17 +103,25 @@ def _best(fn, repeat):
 
 def unicycle_rows(repeat: int = 3, t_end: float = 20.0):
     """Wall time (best of ``repeat``) and final state of each way of running the loop."""
-    ways = [("diagram through the master", lambda: diagram_run(t_end)),
+    from ..engine.native import find_compiler
+
+    ways = [("diagram, Python backend", lambda: diagram_run(t_end)),
             ("hand-written pure-Python RK4", lambda: pure_python_loop(t_end)),
             ("hand-written numpy RK4", lambda: numpy_loop(t_end))]
+    try:
+        find_compiler()
+        diagram_run(0.01, backend="c")  # built (or loaded from the cache) before timing
+        ways.insert(1, ("diagram, C backend (fused)", lambda: diagram_run(t_end, backend="c")))
+    except Exception as exc:  # noqa: BLE001 - no compiler: the table says so
+        print(f"(no C backend: {exc})")
     rows = []
     for name, fn in ways:
         wall, q = _best(fn, repeat)
         rows.append({"way": name, "seconds": wall, "final": np.asarray(q, dtype=float)})
-    ref = rows[1]["seconds"]
+    base = next(r for r in rows if r["way"].startswith("hand-written pure-Python"))
     for r in rows:
-        r["ratio_to_pure_python"] = r["seconds"] / ref
-        r["max_state_difference"] = float(np.max(np.abs(r["final"] - rows[1]["final"])))
+        r["ratio_to_pure_python"] = r["seconds"] / base["seconds"]
+        r["max_state_difference"] = float(np.max(np.abs(r["final"] - base["final"])))
     return rows
 
 

@@ -35,7 +35,8 @@ def choose_backend(compiled, backend: str):
     if not forms:
         return "python", None
     try:
-        return "c", FusedProgram(compiled, forms)
+        program = FusedProgram(compiled, forms)  # reorders compiled.components (fewer runs)
+        return "c", program
     except (CompilerMissing, BuildFailed) as exc:
         if backend == "c":
             raise DiagramError(f"backend 'c': {exc}") from None

@@ -135,8 +135,6 @@ class _Emitter:
         """A run of fused blocks: the Python blocks' signals it reads into ``S_``, one C call, its
         signals out of ``S_`` (:mod:`diagrams.engine.native`)."""
         src, lines = self.native.source, []
-        if any(self.c.blocks[b].n_states for b in run.blocks):
-            lines.append(f"X_[:{self.c.n_states}] = x")
         for sig in run.ext:
             off = src.sig_offset[sig]
             lines.append(f"S_[{off}:{off + self.c.signals[self.c.sig_index[sig]].size}] = {self.sig(*sig)}")
@@ -164,6 +162,8 @@ class _Emitter:
     def body(self, in_stage, needed):
         """Every node in order (only those of the ``needed`` blocks, if given)."""
         lines = []
+        if self.native is not None and any(self.c.blocks[b].n_states for b in self.native.forms):
+            lines.append(f"X_[:{self.c.n_states}] = x")  # the fused runs read the states from X_
         for k, (comp, loop) in enumerate(self.c.components):
             if needed is not None and not any((b[1] if isinstance(b, tuple) else b) in needed for b in comp):
                 continue
@@ -186,11 +186,12 @@ class _Emitter:
         fused = set(self.native.forms) if self.native is not None else set()
         if fused & set(c.state_slice):
             src = self.native.source
-            lines.append(f"X_[:{c.n_states}] = x")
-            for sig in src.derivative_ext:
-                off = src.sig_offset[sig]
-                lines.append(f"S_[{off}:{off + c.signals[c.sig_index[sig]].size}] = {self.sig(*sig)}")
-            lines += ["DERIVATIVES_(t, *ARGS_)", "_dx = DX_.tolist()"]
+            if not src.folded:  # else the last run computed them
+                for sig in src.derivative_ext:
+                    off = src.sig_offset[sig]
+                    lines.append(f"S_[{off}:{off + c.signals[c.sig_index[sig]].size}] = {self.sig(*sig)}")
+                lines.append("DERIVATIVES_(t, *ARGS_)")
+            lines.append("_dx = DX_.tolist()")
         for b in c.state_slice:
             blk = c.blocks[b]
             if blk.n_states:

@@ -61,7 +61,7 @@ class Compiled:
     """A diagram flattened, ordered and turned into its step functions."""
 
     def __init__(self, diagram: Diagram, dt: float, coupling: str = "gauss-seidel", extrapolation: str = "hold",
-                 cosim_iterations: int = 1, cosim_tolerance: float = 1e-10, backend: str = "python"):
+                 cosim_iterations: int = 1, cosim_tolerance: float = 1e-10, backend: str = "auto"):
         if not isinstance(diagram, Diagram):
             raise DiagramError(f"simulate needs a Diagram, got {type(diagram).__name__}")
         flat = flatten(diagram)
@@ -149,6 +149,7 @@ class Compiled:
             blk = self.blocks[db]
             if any(dp in blk.output_dependencies(o.name) for o in blk.outputs):
                 edges[(PRE, sb) if sp in self.pre.get(sb, ()) else sb].append(db)
+        self.edges = edges
         comps = sccs(nodes, edges)[::-1]
         self.components = []
         for comp in comps:
@@ -236,7 +237,7 @@ class Compiled:
 
 
 def compile_diagram(diagram: Diagram, dt: float, coupling: str = "gauss-seidel", extrapolation: str = "hold",
-                    cosim_iterations: int = 1, cosim_tolerance: float = 1e-10, backend: str = "python") -> Compiled:
+                    cosim_iterations: int = 1, cosim_tolerance: float = 1e-10, backend: str = "auto") -> Compiled:
     """Flatten, validate, order and generate code for ``diagram`` at master step ``dt``.
 
     ``coupling``, ``extrapolation`` and ``cosim_iterations`` (tolerance ``cosim_tolerance``) say

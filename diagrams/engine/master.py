@@ -51,7 +51,7 @@ def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver:
              log_interval: float | None = None, signals=None, rtol: float = 1e-8,
              atol: float = 1e-10, coupling: str = "gauss-seidel", extrapolation: str = "hold",
              cosim_iterations: int = 1, cosim_tolerance: float = 1e-10, progress=None,
-             backend: str = "python") -> Result:
+             backend: str = "auto") -> Result:
     """Run ``diagram`` from ``t0`` to ``t_end`` with master step ``dt``.
 
     If ``t_end - t0`` is not a multiple of ``dt`` the run ends with one shorter step to ``t_end``

@@ -125,10 +125,11 @@ def parse_overrides(items) -> dict:
 
 
 def run_scenario(name: str, overrides: dict | None = None, out_dir=None, figures: bool = True,
-                 progress=None, on_time=None) -> dict:
+                 progress=None, on_time=None, backend: str = "auto") -> dict:
     """Run every variant; return ``{"params", "results", "metrics"}`` and write files to ``out_dir``.
 
-    ``progress(variant)`` is called when a variant is done, ``on_time(variant, t, t_end)`` as it runs.
+    ``progress(variant)`` is called when a variant is done, ``on_time(variant, t, t_end)`` as it runs;
+    ``backend`` is :func:`~diagrams.engine.simulate`'s.
 
     Files: ``result.csv`` (or ``result_<variant>.csv`` for several variants),
     ``metrics.json``, and the scenario's PNG figures.
@@ -141,7 +142,7 @@ def run_scenario(name: str, overrides: dict | None = None, out_dir=None, figures
     results = {}
     for vname, (diagram, sim) in variants.items():
         tell = None if on_time is None else (lambda t, t_end, v=vname: on_time(v, t, t_end))
-        results[vname] = simulate(diagram, **sim, progress=tell)
+        results[vname] = simulate(diagram, **sim, progress=tell, backend=backend)
         if progress:
             progress(vname)
     metrics = {"scenario": name, "parameters": jsonable(params)}

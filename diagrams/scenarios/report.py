@@ -43,7 +43,7 @@ def table_markdown(metrics: dict) -> str:
     return "\n".join(out) + "\n"
 
 
-def reproduce(out_dir, names=None, progress: bool = True) -> Path:
+def reproduce(out_dir, names=None, progress: bool = True, backend: str = "auto") -> Path:
     """Run the thesis scenarios (all by default) into ``out_dir``; return the report's path."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -59,7 +59,7 @@ def reproduce(out_dir, names=None, progress: bool = True) -> Path:
     for name in todo:
         sc = registry.get(name)
         t = time.perf_counter()
-        run = registry.run_scenario(name, out_dir=out / name)
+        run = registry.run_scenario(name, out_dir=out / name, backend=backend)
         wall = time.perf_counter() - t
         sections += [f"## {name}", "", sc.description, "", f"Wall time: {wall:.1f} s.", "",
                      table_markdown(run["metrics"])]

@@ -165,8 +165,10 @@ def flatten(metrics, prefix: str = "") -> dict[str, float]:
     return out
 
 
-def run_one(target, params: dict, keep_results: bool = False) -> dict:
+def run_one(target, params: dict, keep_results: bool = False, backend: str = "auto") -> dict:
     """Run ``target`` with ``params``: ``{"metrics", "seconds"[, "results"]}`` or ``{"error", "seconds"}``.
+    ``backend`` is :func:`~diagrams.engine.simulate`'s (the C backend's libraries are cached on disk
+    and shared by the workers: a sweep over parameter values builds once).
 
     This is what a worker executes; any exception is caught and returned as ``"Type: message"``.
     """
@@ -176,7 +178,7 @@ def run_one(target, params: dict, keep_results: bool = False) -> dict:
         if isinstance(target, str):
             sc = registry.get(target)
             p = sc.params(params)
-            results = {v: simulate(d, **sim) for v, (d, sim) in sc.build(p).items()}
+            results = {v: simulate(d, **sim, backend=backend) for v, (d, sim) in sc.build(p).items()}
             metrics = sc.metrics(p, results) if sc.metrics else {}
         else:
             metrics = target(dict(params))
@@ -256,7 +258,8 @@ def _connect(client, scheduler, workers, timeout):
 # ------------------------------------------------------------------------ the sweep
 def sweep(target, out_dir, grid: dict | None = None, seeds: int | None = None, overrides: dict | None = None, *,
           scheduler: str | None = None, client=None, workers: int | None = None, save_results: bool = False,
-          progress: bool = False, callback=None, connect_timeout: float = CONNECT_TIMEOUT) -> dict:
+          progress: bool = False, callback=None, connect_timeout: float = CONNECT_TIMEOUT,
+          backend: str = "auto") -> dict:
     """Run the sweep into ``out_dir`` (see the module docstring); return ``{"runs", "executed",
     "skipped", "failed", "lost", "files"}`` (run names; ``lost``: runs whose worker failed, no
     file written, retried by the next call; ``files``: the summary's paths).
@@ -283,7 +286,7 @@ def sweep(target, out_dir, grid: dict | None = None, seeds: int | None = None, o
             if not resumed:
                 _write(out / "sweep.json", json.dumps(manifest, indent=1) + "\n")
             executed, lost = _execute(c, target, out, todo, overrides, save_results, progress, callback,
-                                      len(runs), len(done))
+                                      len(runs), len(done), backend)
     files = summarize(out)
     failed = [n for n, _ in runs if (out / "runs" / f"{n}.json").exists()
               and "error" in json.loads((out / "runs" / f"{n}.json").read_text())]
@@ -291,11 +294,11 @@ def sweep(target, out_dir, grid: dict | None = None, seeds: int | None = None, o
             "failed": failed, "lost": lost, "files": files}
 
 
-def _execute(client, target, out, todo, overrides, save_results, progress, callback, total, skipped):
+def _execute(client, target, out, todo, overrides, save_results, progress, callback, total, skipped, backend):
     from distributed import as_completed
     from tqdm import tqdm
 
-    futures = {client.submit(run_one, target, {**overrides, **p}, save_results, pure=False): (n, p)
+    futures = {client.submit(run_one, target, {**overrides, **p}, save_results, backend, pure=False): (n, p)
                for n, p in todo}
     executed, lost = [], []
     bar = tqdm(total=total, initial=skipped, unit="run", file=sys.stderr, disable=not progress,

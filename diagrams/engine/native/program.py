@@ -13,7 +13,7 @@ import ctypes
 import numpy as np
 
 from .compiler import build_library
-from .source import FusedSource
+from .source import FusedSource, cluster
 
 __all__ = ["FusedProgram"]
 
@@ -30,9 +30,12 @@ class FusedProgram:
     """The C of ``compiled``'s fused blocks (``forms``: name -> SymbolicBlock), built or cached."""
 
     def __init__(self, compiled, forms: dict):
-        self.source = FusedSource(compiled, forms)
+        order = cluster(compiled, forms)
+        source = FusedSource(compiled, forms, order)
+        self.lib, self.build_seconds, self.built = build_library(source.text)
+        compiled.components = order  # only once the library is there (a failed build keeps the order)
+        self.source = source
         self.forms = forms
-        self.lib, self.build_seconds, self.built = build_library(self.source.text)
         n_x = max(compiled.n_states, 1)
         self.X, self.DX = np.zeros(n_x), np.zeros(n_x)
         self.S = np.zeros(max(self.source.n_signals, 1))

@@ -38,6 +38,39 @@ def fusable_forms(compiled) -> dict:
     return forms
 
 
+def cluster(compiled, forms: dict) -> list:
+    """``compiled.components`` reordered, still in feedthrough order, so that the fused nodes come
+    together in as few runs as possible: Python nodes are taken as soon as they are ready."""
+    comps = compiled.components
+    where = {node: i for i, (comp, _) in enumerate(comps) for node in comp}
+    succ = {i: set() for i in range(len(comps))}
+    for node, targets in compiled.edges.items():
+        for target in targets:
+            if where[target] != where[node]:
+                succ[where[node]].add(where[target])
+    indegree = {i: 0 for i in succ}
+    for i in succ:
+        for j in succ[i]:
+            indegree[j] += 1
+
+    def fused(i):
+        comp, loop = comps[i]
+        node = comp[0]
+        return not loop and (node[1] if isinstance(node, tuple) else node) in forms
+
+    ready, order = [i for i in succ if indegree[i] == 0], []
+    while ready:
+        python = [i for i in ready if not fused(i)]
+        i = min(python or ready)  # Python first; otherwise the original order
+        ready.remove(i)
+        order.append(i)
+        for j in succ[i]:
+            indegree[j] -= 1
+            if indegree[j] == 0:
+                ready.append(j)
+    return [comps[i] for i in order]
+
+
 @dataclass
 class Run:
     """Consecutive fused nodes: their C function ``run<index>``, the signals it reads that Python
@@ -56,8 +89,9 @@ class Run:
 class FusedSource:
     """The runs of ``compiled``'s fused blocks and their C text (``text``)."""
 
-    def __init__(self, compiled, forms: dict):
+    def __init__(self, compiled, forms: dict, components=None):
         self.c, self.forms = compiled, forms
+        self.components = compiled.components if components is None else components
         self.sig_offset, n = {}, 0
         for s in compiled.signals:
             self.sig_offset[(s.block, s.port)] = n
@@ -69,12 +103,13 @@ class FusedSource:
             n += len(form.params_values)
         self.params = [v for form in forms.values() for v in form.params_values]
         self.runs = self._runs()
+        self.folded = self._fold()
         self.whole = (len(self.runs) == 1 and set(forms) == set(compiled.blocks)) or not compiled.blocks
         self.text = self._text()
 
     def _runs(self) -> list[Run]:
         runs, current = [], None
-        for comp, loop in self.c.components:
+        for comp, loop in self.components:
             node = comp[0]
             b = node[1] if isinstance(node, tuple) else node
             if loop or b not in self.forms:
@@ -100,6 +135,19 @@ class FusedSource:
                         run.ext.append(src)
             del inside
         return runs
+
+    def _fold(self) -> bool:
+        """Can the last run compute the fused derivatives too (one C call less per stage)? Yes if
+        every Python signal they read is computed before that run starts; then it reads them."""
+        if not self.runs or not any(f.n_states for f in self.forms.values()):
+            return False
+        last = self.runs[-1]
+        nodes = [comp[0] for comp, _ in self.components]
+        before = {n[1] if isinstance(n, tuple) else n for n in nodes[:nodes.index(last.nodes[0])]}
+        if not all(sig[0] in before or sig[0] in self.c.timing for sig in self.derivative_ext):
+            return False
+        last.ext += [sig for sig in self.derivative_ext if sig not in last.ext]
+        return True
 
     @property
     def derivative_ext(self) -> list:
@@ -168,14 +216,16 @@ class FusedSource:
                 body += self._node_code(node, k)
                 k += 1
             every += body
-            runs_c += [f"void run{run.index}(double t, const double *X, const double *P, double *S, double *DX)",
-                       "{", *body, "}", ""]
+            runs_c.append((run, body))
         derivs = []
         for b, form in self.forms.items():
             if form.n_states:
                 derivs += self._node_code(DERIVATIVES, k, b)
                 k += 1
         every += derivs
+        runs_c = [line for run, body in runs_c for line in (
+            f"void run{run.index}(double t, const double *X, const double *P, double *S, double *DX)", "{",
+            *body, *(derivs if self.folded and run is self.runs[-1] else ()), "}", "")]
         runs_c += ["void derivatives(double t, const double *X, const double *P, double *S, double *DX)",
                    "{", *derivs, "}", ""]
         template = files(__package__) / "templates" / "fused.c"

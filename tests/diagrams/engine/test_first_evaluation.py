@@ -135,7 +135,7 @@ def test_a_block_in_an_algebraic_loop_is_checked_too():
 
 
 def test_after_the_first_evaluation_the_generated_code_calls_the_bare_methods():
-    c = compile_diagram(_outputs(([1.0, 2.0],)), 0.1)
+    c = compile_diagram(_outputs(([1.0, 2.0],)), 0.1, backend="python")  # the Python code path
     src = c.blocks["src"]
     c.reset(0.0)
     assert c.ns["out0"] != src.compute_outputs  # a checking wrapper, put there by the run's reset
