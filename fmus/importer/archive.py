@@ -13,7 +13,7 @@ import tempfile
 import zipfile
 from pathlib import Path
 
-__all__ = ["FmuError", "read_archive", "check_binary", "unpack", "remove_unpacked"]
+__all__ = ["FmuError", "read_archive", "check_rules", "check_binary", "unpack", "remove_unpacked"]
 
 
 class FmuError(RuntimeError):
@@ -25,8 +25,14 @@ def _platform_folders(names: list[str]) -> list[str]:
                    if n.startswith("binaries/") and n.count("/") >= 2 and n.split("/")[2]})
 
 
-def read_archive(path) -> tuple[Path, object]:
-    """``(path, model_description)`` of an FMI 2.0 or 3.0 FMU, or :class:`FmuError`."""
+def read_archive(path, validate: bool = True) -> tuple[Path, object]:
+    """``(path, model_description)`` of an FMI 2.0 or 3.0 FMU, or :class:`FmuError`.
+
+    ``validate``: check the FMU as ``fmpy.simulate_fmu(validate=True)`` does, with
+    ``fmpy.validation.validate_fmu`` (the XML schema, variable names, the ModelStructure, start values,
+    causality/variability, units); an FMU breaking a rule is refused with the rule named. ``False``
+    only reads it (tools do export FMUs that break a rule and still run).
+    """
     from fmpy import read_model_description
 
     path = Path(path)
@@ -44,10 +50,25 @@ def read_archive(path) -> tuple[Path, object]:
         raise FmuError(f"{path.name!r} is an FMI {version} FMU; only FMI 2.0 and 3.0 are supported "
                        "(FMPy's fmpy.simulate_fmu still runs FMI 1.0 FMUs)")
     try:
-        md = read_model_description(str(path), validate=True)
+        md = read_model_description(str(path), validate=False)
     except Exception as exc:  # lxml's and FMPy's own errors: say which file and why
         raise FmuError(f"{path.name!r}: malformed modelDescription.xml: {exc}") from exc
+    if validate:
+        check_rules(path)
     return path, md
+
+
+def check_rules(path: Path) -> None:
+    """Raise :class:`FmuError` naming the first rule of the standard ``path`` breaks (FMPy's
+    ``validate_fmu``: schema, variable names, ModelStructure, start values, causality/variability, units)."""
+    from fmpy.validation import validate_fmu
+
+    problems = validate_fmu(str(path))
+    if problems:
+        first = " ".join(str(problems[0]).split())
+        more = f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""
+        raise FmuError(f"{path.name!r} breaks a rule of the FMI standard: {first}{more}; "
+                       "FmuBlock(..., validate=False) runs it anyway (as fmpy.simulate_fmu(validate=False) does)")
 
 
 def _fmi_version(xml: bytes) -> str | None:

@@ -68,6 +68,9 @@ class FmuBlock(Block):
         evaluation (ME); integers and Booleans as floats.
     vectors : group scalarised arrays (``q[1]``, ``q[2]``, ``q[3]``, as FMI 2.0 writes them) into one
         vector port ``q``; by default every variable is its own port, named verbatim.
+    validate : check the FMU against the standard's rules first (``fmpy.validation.validate_fmu``, as
+        ``fmpy.simulate_fmu(validate=True)`` does) and refuse one that breaks a rule, naming it;
+        ``False`` runs an FMU whose model description breaks a rule that does not stop it running.
     """
 
     splits_outputs = True  # outputs that depend on no input are evaluated ahead (diagrams.engine.compile)
@@ -76,8 +79,9 @@ class FmuBlock(Block):
     def __init__(self, path, interface: str = "auto", parameters: dict | None = None,
                  start: dict | None = None, step_size: float | None = None, tolerance: float | None = None,
                  instance_name: str | None = None, logging: bool = False, vectors: bool = False,
-                 observe=()):
-        self.path, md = read_archive(path)
+                 observe=(), validate: bool = True):
+        self.path, md = read_archive(path, validate)
+        self.validate = validate
         self.md = md
         self.version = md.fmiVersion[0]
         self._fmi_class = _VERSIONS[self.version]
