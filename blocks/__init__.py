@@ -6,12 +6,12 @@ numerics; :mod:`.robots` the robot domain; :mod:`.thesis` each chapter's laws an
 """
 
 from .core import Block, BlockError, Parameter, ParameterError, Port, TerminateSimulation
-from .library import (Clock, Constant, Delay, Demux, FromArray, Gain, Integrator, Mux, Product, Saturation, Sine,
+from .library import (Clock, Constant, Delay, Demux, FromArray, Gain, Integrator, Mux, Offset, Product, Saturation, Sine,
                       StateSpace, Step, Sum, TransferFunction, UniformNoise, ZeroOrderHold)
 
 __all__ = [
     "Block", "BlockError", "Parameter", "ParameterError", "Port", "TerminateSimulation",
     "Clock", "Constant", "FromArray", "Sine", "Step",
-    "Gain", "Product", "Saturation", "Sum", "Demux", "Mux",
+    "Gain", "Offset", "Product", "Saturation", "Sum", "Demux", "Mux",
     "Delay", "Integrator", "ZeroOrderHold", "StateSpace", "TransferFunction", "UniformNoise",
 ]

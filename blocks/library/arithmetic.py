@@ -1,4 +1,4 @@
-"""Static arithmetic blocks: gain, sum, product, saturation (direct feedthrough)."""
+"""Static arithmetic blocks: gain, offset, sum, product, saturation (direct feedthrough)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 
 from ..core import Block, BlockError, Port, as_vector, check_parameter
 
-__all__ = ["Gain", "Sum", "Product", "Saturation"]
+__all__ = ["Gain", "Offset", "Sum", "Product", "Saturation"]
 
 
 class Gain(Block):
@@ -30,6 +30,24 @@ class Gain(Block):
             return (self.matrix @ u[0],)
         k = self.k
         return ([k * v for v in u[0]],)
+
+
+class Offset(Block):
+    """``y = u + b``: ``b`` a scalar or a vector of ``size`` (a bias; with :class:`Gain`, the ``y = k u + b`` of an
+    SSP ``LinearTransformation`` or a unit conversion such as degC -> K).
+
+    Ports: input ``u`` [size], output ``y`` [size] (depends on ``u``); no units: it carries whatever it is given.
+    No states.
+    """
+
+    def __init__(self, b=0.0, size: int = 1):
+        size = check_parameter(self, "size", size, integer=True, low=1)
+        self.b = as_vector(check_parameter(self, "b", b, shape=None), size, "Offset: b").tolist()
+        self.set_ports(inputs=[Port("u", size, None, "signal")],
+                       outputs=[Port("y", size, None, "u + b")])
+
+    def compute_outputs(self, t, x, u):
+        return ([v + b for v, b in zip(u[0], self.b)],)
 
 
 class Sum(Block):
