@@ -1,5 +1,6 @@
 """Command line: ``python -m diagrams list | show NAME | run NAME --out DIR | reproduce --out DIR | draw NAME --out FILE | bench
-| sweep NAME --out DIR [--grid k=1,2] [--seeds N] | sweep-summary DIR``.
+| sweep NAME --out DIR [--grid k=1,2] [--seeds N] | sweep-summary DIR
+| export-ssp NAME --out F.ssp [--set k=v] | run-ssp F.ssp --out DIR``.
 
 Exit codes (the same as ``python -m fmus``): 0 done; 2 bad arguments (an unknown scenario, parameter
 or variant, a malformed value, a parameter out of its range, a bad sweep request); 1 a run that failed.
@@ -55,6 +56,15 @@ def main(argv=None) -> int:
     swp.add_argument("--save-results", action="store_true", help="also write each run's result CSVs")
     ssum = sub.add_parser("sweep-summary", help="rebuild a sweep folder's summary from its run files")
     ssum.add_argument("out", metavar="DIR")
+    xsp = sub.add_parser("export-ssp", help="write a scenario's diagram as an SSP archive (FmuBlocks and plants)")
+    xsp.add_argument("name")
+    xsp.add_argument("--out", required=True, help="the .ssp file")
+    xsp.add_argument("--variant", default=None, help="which variant's diagram (default: the first)")
+    xsp.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
+    rsp = sub.add_parser("run-ssp", help="run an SSP archive in this master: DIR/result.csv")
+    rsp.add_argument("ssp", metavar="F.ssp")
+    rsp.add_argument("--out", required=True, help="output folder")
+    rsp.add_argument("--dt", type=float, default=None, help="master step where the SSP gives none")
     args = ap.parse_args(argv)
 
     from blocks import ParameterError
@@ -115,6 +125,31 @@ def main(argv=None) -> int:
 
             for path in summarize(args.out):
                 print(f"wrote {path}")
+        elif args.cmd == "export-ssp":
+            from .ssp import export_ssp
+
+            sc = scenarios.get(args.name)
+            variants = sc.build(sc.params(scenarios.parse_overrides(args.set)))
+            key = args.variant or next(iter(variants))
+            if key not in variants:
+                raise scenarios.ScenarioError(f"scenario {args.name!r} has no variant {key!r}; "
+                                              f"variants: {', '.join(variants)}")
+            diagram, sim = variants[key][0], variants[key][1]
+            print(f"wrote {export_ssp(diagram, args.out, dt=sim['dt'], t_end=sim['t_end'])}")
+        elif args.cmd == "run-ssp":
+            from pathlib import Path
+
+            from . import simulate
+            from .ssp import load_ssp
+
+            d = load_ssp(args.ssp, dt=args.dt)
+            exp = d.experiment
+            res = simulate(d, exp["t_end"], exp["dt"], t0=exp["t0"])
+            out = Path(args.out)
+            out.mkdir(parents=True, exist_ok=True)
+            res.to_csv(out / "result.csv")
+            print(f"wrote {out / 'result.csv'} ({len(res.time)} points, t = {exp['t0']:g}..{exp['t_end']:g} s, "
+                  f"dt = {exp['dt']:g} s)")
         elif args.cmd == "bench":
             from .bench import run as bench
 

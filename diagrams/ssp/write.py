@@ -12,7 +12,9 @@ parameter sets under ``resources/``) that other co-simulation tools run.
 * a subsystem (a :class:`~diagrams.Diagram` inside the diagram) becomes a nested ``ssd:System`` whose
   connectors are its exposed ports;
 * connectors are typed (``ssc:Real`` with the FMU variable's unit, ``ssc:Integer``, ``ssc:Boolean``):
-  a vector port maps to the FMU's scalar names (``q[1]``, ``q[2]``...), one connection per element;
+  a vector port maps to the FMU's scalar names (``q[1]``, ``q[2]``...), one connection per element; a
+  wire between ports of different units (made with ``check_units=False``) carries the value unchanged,
+  so its connection says ``suppressUnitConversion="true"``;
 * parameter values (an FmuBlock's ``parameters=``/``start=``, a PlantBlock's parameters) are one
   ``resources/<block>.ssv`` parameter set per component, all named ``parameter_set``, bound to the
   component by ``source=`` (libcosim applies the first set of each component; Ecos applies them when
@@ -206,9 +208,16 @@ class _Writer:
         def names(bname, kind, pname):
             return [n for n, _, _ in self.ports(diagram.blocks[bname], path + (bname,))[(kind, pname)]]
 
+        def units(bname, kind, pname):
+            return [u for _, _, u in self.ports(diagram.blocks[bname], path + (bname,))[(kind, pname)]]
+
         for (db, dp), (sb, sp) in diagram.connections.items():
-            for a, b in zip(names(sb, "out", sp), names(db, "in", dp)):
-                rows.append(dict(startElement=sb, startConnector=a, endElement=db, endConnector=b))
+            for a, b, ua, ub in zip(names(sb, "out", sp), names(db, "in", dp), units(sb, "out", sp),
+                                    units(db, "in", dp)):
+                row = dict(startElement=sb, startConnector=a, endElement=db, endConnector=b)
+                if ua and ub and ua != ub:  # wired as is in the diagram (check_units=False): no conversion
+                    row["suppressUnitConversion"] = "true"
+                rows.append(row)
         if path:
             own = self.ports(diagram, path)
             for pname, targets in diagram.exposed_inputs.items():
