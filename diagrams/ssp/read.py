@@ -6,6 +6,8 @@ standard says how each resolves):
   variable, named as the FMU names it (``q[1]``); ``implementation`` is honoured (CoSimulation -> "cs",
   ModelExchange -> "me", any -> the FMU's own choice); a connector of kind output that is not an FMU
   output is recorded with ``observe=``;
+* an FMU input that no connection drives keeps its start value (the parameter set's, else the FMU's):
+  a :class:`blocks.Constant` named ``<component>_<input>_start`` feeds it;
 * nested ``ssd:System`` s become subsystems whose system connectors are exposed ports; the top system's
   input connectors become :class:`blocks.Constant` blocks of their parameter value (0 if none), its
   output connectors exposed outputs;
@@ -195,7 +197,24 @@ class _Loader:
                 built[cname] = self.component(child, path + (cname,), child_values[cname], signal)
             d.add(cname, built[cname])
         self.wire(d, signal, connectors, built, elements, where, top, own_values)
+        self.hold_unconnected(d, built)
         return d
+
+    @staticmethod
+    def hold_unconnected(d: Diagram, built: dict) -> None:
+        """An FMU input no connection drives keeps its start value (the parameter set's, else the FMU's):
+        a Constant block feeds it (the master wants every input driven)."""
+        exposed = {t for ts in d.exposed_inputs.values() for t in ts}
+        for cname, blk in built.items():
+            if isinstance(blk, Diagram):
+                continue
+            for port, vs in blk.in_ports:
+                if (cname, port) in d.connections or (cname, port) in exposed:
+                    continue
+                value = blk.start_values.get(vs[0].name, vs[0].start)
+                hold = f"{cname}_{port}_start".replace(".", "_").replace("/", "_")
+                d.add(hold, Constant(float(value or 0.0)))
+                d.connect((hold, "y"), (cname, port), check_units=False)
 
     def connectors(self, el, where: str, system: bool) -> dict:
         out = {}
