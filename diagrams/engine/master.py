@@ -13,7 +13,9 @@ Per communication point ``t_k = t0 + k dt`` (never accumulated, so no drift):
    re-evaluates the feedthrough graph, so fourth order holds across blocks) or
    ``"euler"``; or any of SciPy's ``solve_ivp`` methods (``"RK45"``, ``"DOP853"``,
    ``"LSODA"``, ``"Radau"``, ``"BDF"``...), which then integrate from one
-   sample hit to the next and are read at the log points from their dense output.
+   sample hit to the next and are read at the log points from their dense output; the implicit
+   ones (Radau, BDF, LSODA) get the exact Jacobian where the blocks are equations
+   (:mod:`diagrams.engine.jacobian`).
 
 Hybrid blocks (model-exchange FMUs, or native blocks with events) have their
 time, state and step events located and handled inside the steps, the
@@ -38,6 +40,7 @@ from ..results import Result
 from .codegen import END
 from .compile import Compiled, compile_diagram
 from .events import fixed_step_hybrid, has_events, scipy_hybrid
+from .jacobian import IMPLICIT, exact_jacobian
 from .native.loop import native_fixed_step
 from .run import RunSpec
 
@@ -257,6 +260,7 @@ def _scipy(run: RunSpec):
     c, n, every, method = run.compiled, run.n, run.every, run.solver
     x = np.asarray(run.x0, dtype=float)
     hits = run.hit_steps()
+    jac = exact_jacobian(c) if method in IMPLICIT and c.n_states else None  # else SciPy differences
     for ka, kb in zip(hits[:-1], hits[1:]):
         ta, tb = run.time(ka), run.time(kb)
         sig, _ = c.major(ta, ka, x, True)
@@ -265,7 +269,7 @@ def _scipy(run: RunSpec):
         logs = [k for k in range(ka + 1, kb + 1) if run.logged(k)]
         if c.n_states:
             sol = solve_ivp(lambda t, y: c.stage(t, y), (ta, tb), x, method=method, rtol=run.rtol,
-                            atol=run.atol, dense_output=True)
+                            atol=run.atol, dense_output=True, **({"jac": jac} if jac is not None else {}))
             if not sol.success:
                 raise SimulationError(f"solver {method} failed between t = {ta:g} and {tb:g} s: {sol.message}")
             xb = sol.y[:, -1]
