@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..codegen import END
+
 __all__ = ["native_fixed_step"]
 
 CHUNKS = 100
@@ -21,8 +23,7 @@ def native_fixed_step(run):
     c = run.compiled
     prog, nx, n, every = c.native, c.n_states, run.n, run.every
     n_sig = prog.source.n_signals
-    prog.load_parameters()
-    prog.X[:nx] = run.x0
+    prog.start(run.x0)
     n_rows = len(range(0, n, every))
     log_t, log_s = np.empty(max(n_rows, 1)), np.empty((max(n_rows, 1), prog.S.size))
     done, chunk = 0, max(1, -(-n // CHUNKS))
@@ -39,18 +40,18 @@ def native_fixed_step(run):
     if run.h_last:
         t = run.time(n)
         if run.logged(n):
-            _log(run, prog, t, n_sig)
+            _log(run, prog, t, n, n_sig)
         t4 = run.t_end if c.array_mode else t + run.h_last  # as the Python loop's last stage
-        if not prog.one_step(t, run.h_last, t4, run.rk4):
+        if not prog.one_step(t, n, run.h_last, t4, run.rk4):
             return run.t_end, prog.X[:nx].tolist()
-        _log(run, prog, run.t_end, n_sig)
+        _log(run, prog, run.t_end, END, n_sig)
     elif n % every == 0:
-        _log(run, prog, run.time(n), n_sig)
+        _log(run, prog, run.time(n), n, n_sig)
     return None
 
 
-def _log(run, prog, t, n_sig):
-    """The signals at ``t`` from the state in ``X``, as one logged row."""
-    prog.evaluate(t, prog.X[:run.compiled.n_states].copy())
+def _log(run, prog, t, k, n_sig):
+    """The signals at point ``k`` at ``t`` from the state in ``X``, as one logged row."""
+    prog.evaluate(t, prog.X[:run.compiled.n_states].copy(), k)
     run.rows.append(prog.S[:n_sig].reshape(1, -1).copy())
     run.times.append(t)

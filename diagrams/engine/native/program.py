@@ -38,6 +38,7 @@ class FusedProgram:
         self.forms = forms
         n_x = max(compiled.n_states, 1)
         self.X, self.DX = np.zeros(n_x), np.zeros(n_x)
+        self.XD = np.zeros(max(source.n_dstates, 1))
         self.S = np.zeros(max(self.source.n_signals, 1))
         self.P = np.array(self.source.params or [0.0], dtype=float)
         self.args = (_ptr(self.X), _ptr(self.P), _ptr(self.S), _ptr(self.DX))
@@ -49,12 +50,15 @@ class FusedProgram:
         self.derivatives = self.lib.derivatives
         self.derivatives.argtypes, self.derivatives.restype = [_D, _PD, _PD, _PD, _PD], None
         self._eval = self.lib.fused_eval
-        self._eval.argtypes, self._eval.restype = [_D, _PD, _PD, _PD, _PD], None
+        self._eval.argtypes, self._eval.restype = [_D, _PD, _PD, _PD, _PD, _PD, _L, ctypes.c_int], None
         self._steps = self.lib.fused_steps
-        self._steps.argtypes = [_D, _D, _L, _L, _L, ctypes.c_int, _PD, _PD, _PD, _PD, _PD, ctypes.POINTER(_L)]
+        self._steps.argtypes = [_D, _D, _L, _L, _L, ctypes.c_int, _PD, _PD, _PD, _PD, _PD, _PD, ctypes.POINTER(_L)]
         self._steps.restype = _L
         self._step = self.lib.fused_step
-        self._step.argtypes, self._step.restype = [_D, _D, _D, ctypes.c_int, _PD, _PD, _PD], ctypes.c_int
+        self._step.argtypes = [_D, _L, _D, _D, ctypes.c_int, _PD, _PD, _PD, _PD]
+        self._step.restype = ctypes.c_int
+        self._xd = _ptr(self.XD)
+        self._compiled = compiled
 
     @property
     def whole(self) -> bool:
@@ -83,20 +87,35 @@ class FusedProgram:
         return [s.size for s in self.source.c.signals]
 
     # -- the wholly fused loop ---------------------------------------------------------
-    def evaluate(self, t: float, x) -> None:
-        """Every signal at ``(t, x)`` into ``S`` (the derivatives into ``DX``)."""
+    def start(self, x0) -> None:
+        """A run's start: the states, the discrete states (the master's, already checked), the held
+        outputs zero until their first hit, the parameters."""
+        self.load_parameters()
+        self.X[:len(x0)] = x0
+        self.S[:] = 0.0
+        c, idx = self._compiled, {b: i for i, b in enumerate(self._compiled.blocks)}
+        for b, a in self.source.discrete_offset.items():
+            self.XD[a:a + self.forms[b].n_dstates] = c.XD[idx[b]]
+
+    def evaluate(self, t: float, x, k: int = -1) -> None:
+        """Every signal at ``(t, x)`` into ``S`` (the derivatives into ``DX``), the sampled blocks
+        recomputed if ``k`` is one of their hits."""
         self.X[:len(x)] = x
-        self._eval(t, *self.args)
+        X, P, S, DX = self.args
+        self._eval(t, X, self._xd, P, S, DX, k, 1)
 
     def fixed_steps(self, t0, dt, k_from, k_to, every, rk4, log_t, log_s):
         """Master steps ``k_from .. k_to - 1`` from the state in ``X``; rows logged into the
         arrays from their start; returns ``(rows, failed_at)`` (``failed_at`` = the point whose
         state is non-finite, or -1)."""
         fail = _L(-1)
-        rows = self._steps(t0, dt, k_from, k_to, every, int(rk4), self.args[0], self.args[1], self.args[2],
-                           _ptr(log_t), _ptr(log_s), ctypes.byref(fail))
+        X, P, S, _ = self.args
+        rows = self._steps(t0, dt, k_from, k_to, every, int(rk4), X, self._xd, P, S, _ptr(log_t), _ptr(log_s),
+                           ctypes.byref(fail))
         return int(rows), int(fail.value)
 
-    def one_step(self, t, h, t4, rk4) -> bool:
-        """One step of ``h`` from ``t`` (last stage at ``t4``); True if the state stays finite."""
-        return self._step(t, h, t4, int(rk4), self.args[0], self.args[1], self.args[2]) == 0
+    def one_step(self, t, k, h, t4, rk4) -> bool:
+        """One step of ``h`` from point ``k`` at ``t`` (its discrete updates first, the last stage at
+        ``t4``); True if the state stays finite."""
+        X, P, S, _ = self.args
+        return self._step(t, k, h, t4, int(rk4), X, self._xd, P, S) == 0

@@ -1,7 +1,9 @@
 """The C source of a compiled diagram's fused symbolic blocks.
 
 Every block whose law has equations (a :class:`~blocks.symbolic.SymbolicBlock`, or a block whose
-``as_symbolic()`` gives one) and that is neither sampled nor in an algebraic loop is *fused*.
+``as_symbolic()`` gives one) and that is not in an algebraic loop is *fused*; a sampled one only
+where the whole diagram is (its outputs at its hits, held in ``S``; its states in ``XD``, updated
+after the point's signals are logged, as the Python master does).
 Consecutive fused nodes of the feedthrough order form a *run*: one C function evaluating their
 outputs (and the derivatives of their continuous states), common subexpressions shared within
 each block's outputs and derivatives. The sympy symbols of a block are mapped onto the arrays of
@@ -23,18 +25,24 @@ __all__ = ["FusedSource", "fusable_forms"]
 
 PRE = "pre"  # the tag of compile's input-free output nodes: (PRE, block)
 DERIVATIVES = "derivatives"  # the derivatives of a block, after every output is known
+UPDATES = "updates"  # the discrete updates of a sampled block, after the point's signals are logged
 
 
 def fusable_forms(compiled) -> dict:
-    """{block name: its SymbolicBlock form} of the blocks that can be fused."""
+    """{block name: its SymbolicBlock form} of the blocks that can be fused: continuous and
+    algebraic ones; the discrete (sampled) ones too where every block of the diagram is fused
+    (then the whole loop runs in C, discrete updates at their hits included)."""
     looped = {b[1] if isinstance(b, tuple) else b for comp, loop in compiled.components if loop for b in comp}
     forms = {}
     for b, blk in compiled.blocks.items():
-        if b in compiled.timing or blk.hybrid or blk.cosim or b in looped:
+        if blk.hybrid or blk.cosim or b in looped:
             continue
         form = blk.as_symbolic()
-        if form is not None:
-            forms[b] = form
+        if form is None or (b in compiled.timing) != form.model.is_discrete:
+            continue
+        forms[b] = form
+    if set(forms) != set(compiled.blocks):
+        forms = {b: f for b, f in forms.items() if b not in compiled.timing}
     return forms
 
 
@@ -102,6 +110,12 @@ class FusedSource:
             self.param_offset[b] = n
             n += len(form.params_values)
         self.params = [v for form in forms.values() for v in form.params_values]
+        self.discrete_offset, n = {}, 0
+        for b, form in forms.items():
+            if b in compiled.timing:
+                self.discrete_offset[b] = n
+                n += form.n_dstates
+        self.n_dstates = n
         self.runs = self._runs()
         self.folded = self._fold()
         self.whole = (len(self.runs) == 1 and set(forms) == set(compiled.blocks)) or not compiled.blocks
@@ -112,7 +126,7 @@ class FusedSource:
         for comp, loop in self.components:
             node = comp[0]
             b = node[1] if isinstance(node, tuple) else node
-            if loop or b not in self.forms:
+            if loop or b not in self.forms or b in self.c.timing:
                 current = None
                 continue
             if current is None:
@@ -171,7 +185,7 @@ class FusedSource:
 
     def _node_code(self, node, k: int, b: str | None = None) -> list[str]:
         """The C statements of one node: its outputs (or, ``node`` = DERIVATIVES, block ``b``'s derivatives)."""
-        b = b if node == DERIVATIVES else node[1] if isinstance(node, tuple) else node
+        b = b if node in (DERIVATIVES, UPDATES) else node[1] if isinstance(node, tuple) else node
         form, blk = self.forms[b], self.c.blocks[b]
         model = form.model
         mapping = {}
@@ -180,6 +194,9 @@ class FusedSource:
         if form.n_states:
             a = self.c.state_slice[b][0]
             mapping.update({s: sp.Symbol(f"X[{a + i}]") for i, s in enumerate(model.state_symbols)})
+        if form.n_dstates:
+            a = self.discrete_offset[b]
+            mapping.update({s: sp.Symbol(f"XD[{a + i}]") for i, s in enumerate(model.state_symbols)})
         for port, mport in zip(blk.inputs, model.inputs):
             src = self.c.connections[(b, port.name)]
             off = self.sig_offset[src]
@@ -187,7 +204,7 @@ class FusedSource:
         po = self.param_offset[b]
         mapping.update({s: sp.Symbol(f"P[{po + i}]") for i, s in enumerate(model.parameter_symbols)})
         exprs, targets = [], []
-        for port in self._ports(node) if node != DERIVATIVES else ():
+        for port in self._ports(node) if node not in (DERIVATIVES, UPDATES) else ():
             off = self.sig_offset[(b, port)]
             mport = next(p for p in model.outputs if p.name == port)
             for e, expr in enumerate(mport.expressions):
@@ -199,36 +216,55 @@ class FusedSource:
             for i, expr in enumerate(model.derivative_expressions):
                 exprs.append(expr)
                 targets.append(f"DX[{a + i}]")
+        if node == UPDATES:
+            exprs = list(model.update_expressions)
+            targets = [f"next[{i}]" for i in range(len(exprs))]
         if not exprs:
             return []
         exprs = [sp.sympify(e).xreplace(mapping) for e in exprs]
         body = c_statements(exprs, targets, prefix=f"w{k}_", indent="        ")
         what = f"{b}: {type(blk).__name__}" + (" (input-free outputs)" if isinstance(node, tuple) else
-                                               " (derivatives)" if node == DERIVATIVES else "")
-        return [f"    {{ /* {what.replace('*/', '* /')} */"] + body + ["    }"]
+                                               f" ({node})" if node in (DERIVATIVES, UPDATES) else "")
+        head = f"    {{ /* {what.replace('*/', '* /')} */"
+        if b in self.c.timing:  # at its sample hits only
+            period, offset = self.c.timing[b]
+            hit = f"k >= {offset} && (k - {offset}) % {period} == 0"
+            if node == UPDATES:
+                a, n = self.discrete_offset[b], form.n_dstates
+                return [f"    if ({hit}) {{ /* {what} */", f"        double next[{n}];", *body,
+                        f"        memcpy(XD + {a}, next, {n} * sizeof(double));", "    }"]
+            return [f"    if (major && {hit}) {{ /* {what} */", *body, "    }"]
+        return [head] + body + ["    }"]
 
     def _text(self) -> str:
         runs_c, k = [], 0
-        every = []
-        for run in self.runs:
-            body = []
-            for node in run.nodes:
-                body += self._node_code(node, k)
+        code = {}  # node -> its C lines
+        for comp, loop in self.components:
+            node = comp[0]
+            b = node[1] if isinstance(node, tuple) else node
+            if not loop and b in self.forms:
+                code[node] = self._node_code(node, k)
                 k += 1
-            every += body
-            runs_c.append((run, body))
         derivs = []
         for b, form in self.forms.items():
             if form.n_states:
                 derivs += self._node_code(DERIVATIVES, k, b)
                 k += 1
-        every += derivs
-        runs_c = [line for run, body in runs_c for line in (
-            f"void run{run.index}(double t, const double *X, const double *P, double *S, double *DX)", "{",
-            *body, *(derivs if self.folded and run is self.runs[-1] else ()), "}", "")]
+        updates = []
+        for b in self.discrete_offset:
+            updates += self._node_code(UPDATES, k, b)
+            k += 1
+        for run in self.runs:
+            body = [line for node in run.nodes for line in code[node]]
+            if self.folded and run is self.runs[-1]:
+                body += derivs
+            runs_c += [f"void run{run.index}(double t, const double *X, const double *P, double *S, double *DX)",
+                       "{", "    const long k = -1, major = 0; (void)k; (void)major;", *body, "}", ""]
         runs_c += ["void derivatives(double t, const double *X, const double *P, double *S, double *DX)",
                    "{", *derivs, "}", ""]
+        every = [line for comp, _ in self.components for line in code.get(comp[0], ())] + derivs
         template = files(__package__) / "templates" / "fused.c"
         return render("fused.c", template.read_text(encoding="utf-8"), NX=str(max(self.c.n_states, 1)),
-                      NS=str(max(self.n_signals, 1)), RUNS="\n".join(runs_c),
-                      EVAL="\n".join(every) if self.whole else "    (void)t; (void)X; (void)P; (void)S; (void)DX;")
+                      NS=str(max(self.n_signals, 1)), NXD=str(max(self.n_dstates, 1)), RUNS="\n".join(runs_c),
+                      EVAL="\n".join(every) if self.whole else "    (void)t; (void)X; (void)P; (void)S; (void)DX;",
+                      UPDATES="\n".join(updates))

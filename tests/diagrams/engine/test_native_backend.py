@@ -174,3 +174,29 @@ def test_sampled_and_python_blocks_stay_in_python():
     compiled = compile_diagram(d, 1e-3, backend="c")
     assert compiled.native.fused == ["one"]
     same(simulate(d, 0.5, 1e-3), simulate(compiled, 0.5, 1e-3))
+
+
+def discrete_pi(ts=0.01, offset=0.0):
+    """A discrete PI on the error: z[k+1] = z[k] + Ts e, F = -(kp e + ki z)."""
+    e, z, kp, ki = sp.symbols("e z kp ki")
+    return SymbolicPlant("pi", "discrete PI", inputs=[Input("e", [e])], outputs=[Output("F", [-(kp * e + ki * z)])],
+                         parameters=[SymbolicParameter(kp, 3.0), SymbolicParameter(ki, 2.0)],
+                         discrete_states=[State(z, 0.1)], updates=[z + ts * e], sample_time=ts, offset=offset)
+
+
+@pytest.mark.parametrize("t_end, offset", [(2.0, 0.0), (2.0037, 0.005)])
+def test_discrete_blocks_in_the_c_loop_hit_hold_and_update_as_in_python(t_end, offset):
+    d = Diagram("sampled loop")
+    d.add("m", SymbolicBlock(oscillator()))
+    d.add("pi", SymbolicBlock(discrete_pi(0.01, offset)))
+    d.add("ref", Constant(0.25))
+    d.add("err", Sum("+-"))
+    d.connect("m.pos", "err.u1")
+    d.connect("ref.y", "err.u2")
+    d.connect("err.y", "pi.e")
+    d.connect("pi.F", "m.F")
+    compiled = compile_diagram(d, 1e-3, backend="c")
+    assert compiled.native.whole and "pi" in compiled.native.fused
+    same(simulate(d, t_end, 1e-3, backend="python"), simulate(compiled, t_end, 1e-3))
+    same(simulate(d, t_end, 1e-3, backend="python", log_interval=0.005),
+         simulate(compiled, t_end, 1e-3, log_interval=0.005))

@@ -3,34 +3,48 @@
  * Rendered by blocks.symbolic.ccode.render(): this head comment, up to and including the line
  * "end of template notes", is dropped; each placeholder @NAME@ is replaced verbatim.
  *
- * Arrays (all double): X the master's continuous state vector (NX), P every fused block's parameter
- * values (NP), S every signal of the diagram, scalar after scalar in the master's signal order (NS),
- * DX the derivatives (NX). A run evaluates a sequence of fused nodes, in feedthrough order, reading
+ * Arrays (all double): X the master's continuous state vector (NX), XD the sampled blocks' discrete
+ * states (NXD), P every fused block's parameter values, S every signal of the diagram, scalar after
+ * scalar in the master's signal order (NS; a sampled block's outputs are written at its hits only,
+ * so S holds them in between), DX the derivatives (NX). k is the master step of a communication
+ * point (-1 elsewhere), major 1 at a communication point (sampled blocks have hits) and 0 in a stage. A run evaluates a sequence of fused nodes, in feedthrough order, reading
  * and writing S; Python writes into S the signals of the Python blocks a run reads.
  *
  * Placeholders:
- *   @NX@, @NS@  sizes of X and S (at least 1 each, to keep the arrays legal C)
+ *   @NX@, @NS@, @NXD@  sizes of X, S and XD (at least 1 each, to keep the arrays legal C)
  *   @RUNS@  the run functions: void run<r>(double t, const double *X, const double *P, double *S, double *DX)
- *   @EVAL@  the statements of every run in order (the whole diagram), for the stepping loop; empty
+ *   @EVAL@  the statements of every node in order (the whole diagram), for the stepping loop; empty
  *           when the diagram is not wholly fused (the loop is then not used)
+ *   @UPDATES@  the sampled blocks' discrete updates, each at its hits
  * end of template notes */
 #include <math.h>
 #include <string.h>
 
 #define NX @NX@
 #define NS @NS@
+#define NXD @NXD@
 
 @RUNS@
 
 /* The whole diagram once: every signal into S and the derivatives into DX. */
-static void eval_all(double t, const double *X, const double *P, double *S, double *DX)
+static void eval_all(double t, const double *X, const double *XD, const double *P, double *S, double *DX,
+                     long k, int major)
 {
+    (void)XD; (void)k; (void)major;
 @EVAL@
 }
 
-void fused_eval(double t, const double *X, const double *P, double *S, double *DX)
+/* The discrete updates at point k (after its signals are logged). */
+static void update_all(double t, long k, double *XD, const double *P, const double *S)
 {
-    eval_all(t, X, P, S, DX);
+    (void)t; (void)k; (void)XD; (void)P; (void)S;
+@UPDATES@
+}
+
+void fused_eval(double t, const double *X, const double *XD, const double *P, double *S, double *DX, long k,
+                int major)
+{
+    eval_all(t, X, XD, P, S, DX, k, major);
 }
 
 static int all_finite(const double *v)
@@ -42,7 +56,8 @@ static int all_finite(const double *v)
 }
 
 /* One step of h from t (X updated in place): RK4 (stages at t + h/2 and t4) or Euler, k1 given. */
-static void step(double t, double h, double t4, int rk4, double *X, const double *P, double *S, const double *k1)
+static void step(double t, double h, double t4, int rk4, double *X, const double *XD, const double *P, double *S,
+                 const double *k1)
 {
     double k2[NX] = {0.0}, k3[NX] = {0.0}, k4[NX] = {0.0}, xs[NX] = {0.0};
     int i;
@@ -52,11 +67,11 @@ static void step(double t, double h, double t4, int rk4, double *X, const double
     }
     const double hh = 0.5 * h, h6 = h / 6.0, ts = t + hh;
     for (i = 0; i < NX; ++i) xs[i] = X[i] + hh * k1[i];
-    eval_all(ts, xs, P, S, k2);
+    eval_all(ts, xs, XD, P, S, k2, -1, 0);
     for (i = 0; i < NX; ++i) xs[i] = X[i] + hh * k2[i];
-    eval_all(ts, xs, P, S, k3);
+    eval_all(ts, xs, XD, P, S, k3, -1, 0);
     for (i = 0; i < NX; ++i) xs[i] = X[i] + h * k3[i];
-    eval_all(t4, xs, P, S, k4);
+    eval_all(t4, xs, XD, P, S, k4, -1, 0);
     for (i = 0; i < NX; ++i) X[i] = X[i] + h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
 }
 
@@ -64,21 +79,22 @@ static void step(double t, double h, double t4, int rk4, double *X, const double
  * the signals at each point k with k % every == 0 logged into log_t / log_s (row after row);
  * returns the number of rows written; *fail = k + 1 if the state became non-finite in step k
  * (the loop stops there), else -1. */
-long fused_steps(double t0, double dt, long k_from, long k_to, long every, int rk4, double *X, const double *P,
-                 double *S, double *log_t, double *log_s, long *fail)
+long fused_steps(double t0, double dt, long k_from, long k_to, long every, int rk4, double *X, double *XD,
+                 const double *P, double *S, double *log_t, double *log_s, long *fail)
 {
     double k1[NX] = {0.0};
     long rows = 0, k;
     *fail = -1;
     for (k = k_from; k < k_to; ++k) {
         const double t = t0 + (double)k * dt;
-        eval_all(t, X, P, S, k1);
+        eval_all(t, X, XD, P, S, k1, k, 1);
         if (k % every == 0) {
             log_t[rows] = t;
             memcpy(log_s + rows * NS, S, NS * sizeof(double));
             ++rows;
         }
-        step(t, dt, t0 + (double)(k + 1) * dt, rk4, X, P, S, k1);
+        update_all(t, k, XD, P, S);
+        step(t, dt, t0 + (double)(k + 1) * dt, rk4, X, XD, P, S, k1);
         if (!all_finite(X)) {
             *fail = k + 1;
             return rows;
@@ -87,11 +103,13 @@ long fused_steps(double t0, double dt, long k_from, long k_to, long every, int r
     return rows;
 }
 
-/* One step of h from t with the last stage at t4 (a run's shorter last step); 0 if X stays finite. */
-int fused_step(double t, double h, double t4, int rk4, double *X, const double *P, double *S)
+/* One step of h from point k at t with the last stage at t4 (a run's shorter last step), the
+ * discrete updates at k first; 0 if X stays finite. */
+int fused_step(double t, long k, double h, double t4, int rk4, double *X, double *XD, const double *P, double *S)
 {
     double k1[NX] = {0.0};
-    eval_all(t, X, P, S, k1);
-    step(t, h, t4, rk4, X, P, S, k1);
+    eval_all(t, X, XD, P, S, k1, k, 1);
+    update_all(t, k, XD, P, S);
+    step(t, h, t4, rk4, X, XD, P, S, k1);
     return all_finite(X) ? 0 : 1;
 }
