@@ -1,7 +1,8 @@
 """The benchmarks of ``python -m diagrams bench``: each module times one thing against a baseline
 run in the same process and prints a table of ratios (machines differ by 2-4x; ratios travel).
 
-* :mod:`.unicycle`    the master against hand-written pure-Python and numpy RK4 loops;
+* :mod:`.unicycle`    the master (Python and C backends) against hand-written pure-Python and numpy RK4 loops;
+* :mod:`.backends`    the C backend against the Python backend on the thesis' scenarios, and build times;
 * :mod:`.fractional`  accuracy and cost per step of the fractional operators;
 * :mod:`.predictive`  cost per sample of chapter 4's discrete laws;
 * :mod:`.formation`   chapter 3's formation of 10 to 1000 robots against a numpy loop;
@@ -13,9 +14,9 @@ __all__ = ["run"]
 
 def run() -> None:
     """Print every benchmark table but the sweep's (the command line's ``bench``)."""
-    from . import formation, fractional, predictive, unicycle
+    from . import backends, formation, fractional, predictive, unicycle
 
-    for i, mod in enumerate((unicycle, fractional, predictive, formation)):
+    for i, mod in enumerate((unicycle, backends, fractional, predictive, formation)):
         if i:
             print()
         mod.print_table()

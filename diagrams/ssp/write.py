@@ -71,7 +71,7 @@ def _plant_copy(block):
 
     plant = block.plant
     states = [dataclasses.replace(s, start=float(x)) for s, x in zip(plant.states, block.x0)]
-    params = [dataclasses.replace(p, default=float(v)) for p, v in zip(plant.parameters, block._p)]
+    params = [dataclasses.replace(p, default=float(v)) for p, v in zip(plant.parameters, block.params_values)]
     return SymbolicPlant(plant.name, plant.description, states, plant.inputs, plant.outputs, params,
                          plant.derivative_expressions, plant.constraints)
 
@@ -111,7 +111,7 @@ def _export_plants(jobs, comps, plants, fmi_version, t0, t_end, dt, folder: Path
         export_fmu(_plant_copy(block), target, fmi_version, ("cs", "me"), start_time=t0, stop_time=t_end,
                    step_size=dt, internal_step=dt, work_dir=folder)
         fmu = FmuBlock(target, interface=plants, vectors=True)
-        values = [(p.name, "Real", float(v), p.unit) for p, v in zip(block.plant.parameters, block._p)]
+        values = [(p.name, "Real", float(v), p.unit) for p, v in zip(block.plant.parameters, block.params_values)]
         return _Component(path, fmu, "resources/" + "/".join(path) + ".fmu", target, plants, values, None)
 
     with ThreadPoolExecutor(max_workers=min(2, max(1, len(jobs)))) as pool:
