@@ -24,7 +24,8 @@ class SymbolicBlock(Block):
     Continuous model: ``dx/dt = f(t, x, u, p)``, ``y = g(t, x, u, p)``; discrete model:
     ``x[k+1] = F(t_k, x[k], u, p)`` and ``y = g(t_k, x[k], u, p)`` at its sample hits (the
     model's ``sample_time`` and ``offset``), held in between; algebraic: ``y = g(t, u, p)``.
-    Ports, units and per-output feedthrough are the model's. ``x0`` defaults to the model's
+    Ports, units and per-output feedthrough are the model's; a subclass may declare its ports
+    as class attributes (same names and sizes) to keep their units and descriptions. ``x0`` defaults to the model's
     start values; ``params`` override its parameter defaults (validated against its ranges
     and constraints). ``params_values`` holds the values in the model's parameter order.
     """
@@ -44,10 +45,10 @@ class SymbolicBlock(Block):
         else:
             self.n_states = n
         self.x0 = as_vector(model.x0 if x0 is None else x0, n, f"{model.name}: x0") if n else np.zeros(0)
-        self.set_ports(
-            inputs=[Port(p.name, p.size, port_unit(p.units), "; ".join(p.description)) for p in lay.inputs],
-            outputs=[Port(p.name, p.size, port_unit(p.units), "; ".join(p.description),
-                          depends_on=tuple(lay.feedthrough.get(p.name, ()))) for p in lay.outputs])
+        inputs = [Port(p.name, p.size, port_unit(p.units), "; ".join(p.description)) for p in lay.inputs]
+        outputs = [Port(p.name, p.size, port_unit(p.units), "; ".join(p.description),
+                        depends_on=tuple(lay.feedthrough.get(p.name, ()))) for p in lay.outputs]
+        self.set_ports(inputs=_declared(self, "inputs", inputs), outputs=_declared(self, "outputs", outputs))
         self._cuts = [(p.offset, p.offset + p.size) for p in lay.outputs]
         self._f, self._g, self.params_values = self.num._f, self.num._g, self.num.p
         self._flat = (lambda u: u[0]) if len(lay.inputs) == 1 else (lambda u: [v for ui in u for v in ui])
@@ -76,6 +77,20 @@ class SymbolicBlock(Block):
 
     def update(self, t, xd, u):
         return self._f(t, xd, self._flat(u), self.params_values)
+
+
+def _declared(block, kind, derived):
+    """The ports a subclass declares on its class (units, descriptions), with the model's feedthrough.
+
+    A subclass that keeps the ports of a hand-written predecessor declares them as class attributes;
+    their names and sizes must be the model's (else BlockError); ``depends_on`` is always the model's."""
+    declared = getattr(type(block), kind)
+    if not declared:
+        return derived
+    if [(p.name, p.size) for p in declared] != [(p.name, p.size) for p in derived]:
+        raise BlockError(f"{block.describe()}: declared {kind} {[(p.name, p.size) for p in declared]} differ from "
+                         f"the model's {[(p.name, p.size) for p in derived]}")
+    return [Port(d.name, d.size, d.unit, d.description, depends_on=m.depends_on) for d, m in zip(declared, derived)]
 
 
 #: The continuous-plant block of earlier releases: the same class.

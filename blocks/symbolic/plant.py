@@ -58,6 +58,7 @@ __all__ = [
 
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _BACKENDS = ("math", "numpy")
+_JACOBIANS = ("dfdx", "dfdu", "dgdx", "dgdu")
 
 
 def _per_element(value: Any, n: int, what: str, port: str) -> tuple:
@@ -570,16 +571,24 @@ class SymbolicPlant:
         return tuple(out)
 
     # -------------------------------------------------------------- structure
+    def jacobian(self, name: str) -> sp.Matrix:
+        """One exact Jacobian, 'dfdx', 'dfdu', 'dgdx' or 'dgdu' (f: derivatives or updates), computed on first
+        use (a model of many states differentiates for seconds; a block only needs dgdu for its feedthrough)."""
+        key = ("jac", name)
+        if key not in self._cache:
+            if name not in _JACOBIANS:
+                raise KeyError(f"no Jacobian {name!r}; choose one of {_JACOBIANS}")
+            if name[1] == "f":
+                of = sp.Matrix(self.evolution_expressions) if self.state_symbols else sp.zeros(0, 1)
+            else:
+                of = sp.Matrix(self.output_expressions) if self.output_expressions else sp.zeros(0, 1)
+            wrt = list(self.state_symbols) if name[3] == "x" else list(self.input_symbols)
+            self._cache[key] = _jacobian(of, wrt)
+        return self._cache[key]
+
     def jacobian_expressions(self) -> dict[str, sp.Matrix]:
         """Exact Jacobians {'dfdx', 'dfdu', 'dgdx', 'dgdu'} as sympy matrices (f: derivatives or updates)."""
-        if "jac" not in self._cache:
-            f = sp.Matrix(self.evolution_expressions) if self.state_symbols else sp.zeros(0, 1)
-            g = sp.Matrix(self.output_expressions) if self.output_expressions else sp.zeros(0, 1)
-            nx, nu, ny = len(self.state_symbols), self.n_inputs, self.n_outputs
-            x, u = list(self.state_symbols), list(self.input_symbols)
-            self._cache["jac"] = {"dfdx": _jacobian(f, x), "dfdu": _jacobian(f, u),
-                                  "dgdx": _jacobian(g, x), "dgdu": _jacobian(g, u)}
-        return self._cache["jac"]
+        return {name: self.jacobian(name) for name in _JACOBIANS}
 
     def _dependencies(self, dx: sp.Matrix, du: sp.Matrix) -> tuple[tuple[Dependency, ...], ...]:
         params = set(self.parameter_symbols)
@@ -614,7 +623,8 @@ class SymbolicPlant:
         """Output port -> input ports it depends on directly (direct feedthrough)."""
         port_of_input = [s.port for s in self.input_scalars]
         result: dict[str, list[str]] = {port.name: [] for port in self.outputs}
-        for scalar, deps in zip(self.output_scalars, self.output_dependencies):
+        input_dependencies = self._dependencies(sp.zeros(self.n_outputs, 0), self.jacobian("dgdu"))
+        for scalar, deps in zip(self.output_scalars, input_dependencies):
             for dep in deps:
                 if dep.known == "input":
                     in_port = port_of_input[dep.index]
@@ -651,27 +661,30 @@ class SymbolicPlant:
         )
 
     # ----------------------------------------------------------------- numeric
+    def _args(self) -> tuple:
+        time = self.time if self.time is not None else sp.Dummy("t")
+        return (time, list(self.state_symbols), list(self.input_symbols), list(self.parameter_symbols))
+
+    def _lambdify(self, exprs: Sequence[sp.Expr], backend: str) -> Callable:
+        exprs = list(exprs)
+        if not exprs:
+            return lambda t, x, u, p: []
+        return sp.lambdify(self._args(), exprs, modules=backend, cse=True, docstring_limit=0)
+
     def _compiled(self, backend: str) -> dict[str, Callable]:
+        """f and g as numeric functions (compiled once per backend)."""
         key = ("numeric", backend)
         if key not in self._cache:
-            time = self.time if self.time is not None else sp.Dummy("t")
-            args = (time, list(self.state_symbols), list(self.input_symbols), list(self.parameter_symbols))
-            jac = self.jacobian_expressions()
+            self._cache[key] = {"f": self._lambdify(self.evolution_expressions, backend),
+                                "g": self._lambdify(self.output_expressions, backend)}
+        return self._cache[key]
 
-            def compile_(exprs: Sequence[sp.Expr]) -> Callable:
-                exprs = list(exprs)
-                if not exprs:
-                    return lambda t, x, u, p: []
-                return sp.lambdify(args, exprs, modules=backend, cse=True, docstring_limit=0)
-
-            def compile_matrix(m: sp.Matrix) -> tuple[Callable, int, int]:
-                return compile_(list(m)), m.rows, m.cols
-
-            self._cache[key] = {
-                "f": compile_(self.evolution_expressions),
-                "g": compile_(self.output_expressions),
-                **{name: compile_matrix(m) for name, m in jac.items()},
-            }
+    def _compiled_jacobian(self, backend: str, name: str) -> tuple[Callable, int, int]:
+        """(function, rows, cols) of one Jacobian, compiled on first use."""
+        key = ("numeric", backend, name)
+        if key not in self._cache:
+            m = self.jacobian(name)
+            self._cache[key] = (self._lambdify(list(m), backend), m.rows, m.cols)
         return self._cache[key]
 
     def numeric(self, params: Mapping[str, float] | None = None, backend: str = "math") -> "NumericPlant":
@@ -705,7 +718,6 @@ class NumericPlant:
         self.n_states, self.n_inputs, self.n_outputs = plant.n_states, plant.n_inputs, plant.n_outputs
         fns = plant._compiled(backend)
         self._f, self._g = fns["f"], fns["g"]
-        self._jac = {k: fns[k] for k in ("dfdx", "dfdu", "dgdx", "dgdu")}
 
     def __repr__(self) -> str:
         return f"NumericPlant({self.plant.name!r}, {self.params}, backend={self.backend!r})"
@@ -738,7 +750,7 @@ class NumericPlant:
         return self._vector(self._g(t, x, u, self.p))
 
     def _matrix(self, name: str, x: Sequence[float], u: Sequence[float], t: float = 0.0) -> Any:
-        fn, rows, cols = self._jac[name]
+        fn, rows, cols = self.plant._compiled_jacobian(self.backend, name)
         flat = fn(t, x, u, self.p)
         if self.backend == "math":
             return [list(flat[i * cols:(i + 1) * cols]) for i in range(rows)]
