@@ -51,30 +51,89 @@ Readings (parameters):
   then the error dynamics above stay exact.
 * ``theta_d0``: initial value of the integrated virtual heading theta_j^d
   (default 0; the scenarios use the follower's initial heading, so theta_e(0) = 0).
+
+The model (:func:`formation_model`) is written once in sympy; the block evaluates it.
 """
 
 from __future__ import annotations
 
-from math import cos, sin
+import math
+from functools import cache
 
-from ...core import Block, Parameter, Port, check_parameter
+import sympy as sp
+
+from ...core import Parameter, Port, check_parameter
+from ...symbolic import Input, Output, State, SymbolicBlock, SymbolicParameter, SymbolicPlant
 from ...units import ACCELERATION, POSE, VELOCITY
 
-__all__ = ["FormationError", "lyapunov_v1"]
+__all__ = ["FormationError", "formation_model", "lyapunov_v1"]
+
+_INF = math.inf
 
 
-def lyapunov_v1(e, k2: float, k3: float, d: float) -> float:
-    """V1 of (2.33): (x_e^2 + y_e^2)/2 + d k3 theta_e^2 / (2 k2)."""
+def lyapunov_v1(e, k2, k3, d):
+    """V1 of (2.33): (x_e^2 + y_e^2)/2 + d k3 theta_e^2 / (2 k2) (floats or sympy expressions)."""
     xe, ye, the = e
     return 0.5 * (xe * xe + ye * ye) + d * k3 * the * the / (2.0 * k2)
 
 
-class FormationError(Block):
+@cache
+def formation_model() -> SymbolicPlant:
+    """(2.6), (2.10), (2.12), (2.15), (2.33) and the analytic dU_c/dt, as in the module docstring."""
+    xi, yi, thi, vi, wi, dvi, dwi, xj, yj, thj, vj, wj, thd = sp.symbols(
+        "x_i y_i theta_i v_i w_i dv_i dw_i x_j y_j theta_j v_j w_j theta_d", real=True)
+    L, psi, k1, k2, k3, d, dl = sp.symbols("L_d psi_d k1 k2 k3 d d_leader", real=True)
+    a = psi + thi
+    xd = xi - dl * sp.cos(thi) + L * sp.cos(a)                            # (2.6)
+    yd = yi - dl * sp.sin(thi) + L * sp.sin(a)
+    c, s = sp.cos(thj), sp.sin(thj)
+    dx, dy = xd - xj, yd - yj
+    xe, ye, the = c * dx + s * dy, -s * dx + c * dy, thd - thj           # (2.10)
+    tij = thi - thj
+    phi = psi + tij
+    ct, st, cp, sp_ = sp.cos(tij), sp.sin(tij), sp.cos(phi), sp.sin(phi)
+    ff_w = vi * st + L * wi * cp                                         # shared by (2.12) and (2.15)
+    vc = k1 * xe + vi * ct - L * wi * sp_                                # (2.15)
+    wc = (ff_w + k2 * ye + k3 * the) / d
+    dxe = wj * ye + vi * ct - L * wi * sp_ - vj                          # error dynamics at the actual U
+    dye = -wj * xe + vi * st + L * wi * cp - d * wj
+    dthd = (ff_w + 2 * k2 * ye) / d                                      # (2.12)
+    dthe = dthd - wj
+    dtij = wi - wj
+    dvc = k1 * dxe + dvi * ct - vi * st * dtij - L * dwi * sp_ - L * wi * cp * dtij
+    dwc = (dvi * st + vi * ct * dtij + L * dwi * cp - L * wi * sp_ * dtij + k2 * dye + k3 * dthe) / d
+    return SymbolicPlant(
+        name="formation_error",
+        description="Leader-follower formation error and backstepping law, thesis (2.6)-(2.15), (2.33)",
+        states=[State(thd, 0.0, "rad", "virtual heading theta_j^d (2.12)")],
+        inputs=[Input("q_l", [xi, yi, thi], 0.0, ("m", "m", "rad")),
+                Input("U_l", [vi, wi], 0.0, ("m/s", "rad/s")),
+                Input("dU_l", [dvi, dwi], 0.0, ("m/s2", "rad/s2")),
+                Input("q", [xj, yj, thj], 0.0, ("m", "m", "rad")),
+                Input("U", [vj, wj], 0.0, ("m/s", "rad/s"))],
+        outputs=[Output("e", [xe, ye, the], unit=("m", "m", "rad")),
+                 Output("q_d", [xd, yd, thd], unit=("m", "m", "rad")),
+                 Output("U_c", [vc, wc], unit=("m/s", "rad/s")),
+                 Output("dU_c", [dvc, dwc], unit=("m/s2", "rad/s2")),
+                 Output("V1", [lyapunov_v1((xe, ye, the), k2, k3, d)])],
+        parameters=[SymbolicParameter(L, 1.0, "m", 0.0, _INF, "desired separation L_ij^d"),
+                    SymbolicParameter(psi, 4.18879, "rad", description="desired bearing psi_ij^d"),
+                    SymbolicParameter(k1, 10.0, "1/s", 0.0, _INF, "backstepping gain k1 (> 0)"),
+                    SymbolicParameter(k2, 2.0, "1/s", 0.0, _INF, "backstepping gain k2 (> 0)"),
+                    SymbolicParameter(k3, 5.0, "m/s", 0.0, _INF, "backstepping gain k3 (> 0)"),
+                    SymbolicParameter(d, 0.1, "m", 0.0, _INF, "follower look-ahead distance (2.2) (> 0)"),
+                    SymbolicParameter(dl, 0.1, "m", 0.0, _INF, "offset of the leader's point in (2.6)-(2.9)")],
+        derivatives=[dthd],
+    )
+
+
+class FormationError(SymbolicBlock):
     """Desired follower posture (2.6), error (2.10), virtual heading (2.12) and law (2.15).
 
-    Outputs: ``e = [x_e, y_e, theta_e]``, ``q_d`` (desired posture), ``U_c =
-    [v_c, w_c]`` (2.15), ``dU_c`` (its analytic time derivative) and ``V1``
-    (2.33).  See the module docstring for the equations and readings.
+    Inputs ``q_l``, ``U_l``, ``dU_l`` (leader), ``q``, ``U`` (follower).  Outputs: ``e =
+    [x_e, y_e, theta_e]``, ``q_d`` (desired posture), ``U_c = [v_c, w_c]`` (2.15), ``dU_c``
+    (its analytic time derivative) and ``V1`` (2.33).  State: theta_j^d (2.12), from
+    ``theta_d0``.  See the module docstring for the equations and readings.
     """
 
     L_d = Parameter(1.0, "m", low=0.0, doc="desired separation L_ij^d")
@@ -84,7 +143,6 @@ class FormationError(Block):
     k3 = Parameter(5.0, "m/s", low=0.0, low_open=True)
     d = Parameter(0.1, "m", low=0.0, low_open=True, doc="follower look-ahead distance (2.2)")
     d_leader = Parameter(0.1, "m", low=0.0, doc="offset of the leader's point in (2.6)-(2.9)")
-    n_states = 1
     inputs = (Port("q_l", 3, POSE, "leader pose [x_i, y_i, theta_i]"),
               Port("U_l", 2, VELOCITY, "leader velocities [v_i, w_i]"),
               Port("dU_l", 2, ACCELERATION, "leader velocity derivatives"),
@@ -102,42 +160,5 @@ class FormationError(Block):
             ("L_d", L_d), ("psi_d", psi_d), ("k1", k1), ("k2", k2), ("k3", k3), ("d", d)))
         self.d_leader = self.d if d_leader is None else check_parameter(self, "d_leader", d_leader)
         self.theta_d0 = check_parameter(self, "theta_d0", theta_d0)
-
-    def initial_state(self):
-        return [self.theta_d0]
-
-    def _core(self, x, u):
-        (xi, yi, thi), (vi, wi), (dvi, dwi), (xj, yj, thj), (vj, wj) = u
-        thd = x[0]
-        L, dl = self.L_d, self.d_leader
-        a = self.psi_d + thi
-        xd = xi - dl * cos(thi) + L * cos(a)
-        yd = yi - dl * sin(thi) + L * sin(a)
-        c, s = cos(thj), sin(thj)
-        dx, dy = xd - xj, yd - yj
-        xe, ye, the = c * dx + s * dy, -s * dx + c * dy, thd - thj
-        tij = thi - thj
-        phi = self.psi_d + tij
-        ct, st, cp, sp = cos(tij), sin(tij), cos(phi), sin(phi)
-        ff_w = vi * st + L * wi * cp          # shared by (2.12) and (2.15)
-        return (xd, yd, thd, xe, ye, the, ct, st, cp, sp, ff_w, vi, wi, dvi, dwi, vj, wj)
-
-    def compute_outputs(self, t, x, u):
-        (xd, yd, thd, xe, ye, the, ct, st, cp, sp, ff_w, vi, wi, dvi, dwi, vj, wj) = self._core(x, u)
-        k1, k2, k3, d, L = self.k1, self.k2, self.k3, self.d, self.L_d
-        vc = k1 * xe + vi * ct - L * wi * sp
-        wc = (ff_w + k2 * ye + k3 * the) / d
-        # error dynamics at the actual follower velocities
-        dxe = wj * ye + vi * ct - L * wi * sp - vj
-        dye = -wj * xe + vi * st + L * wi * cp - d * wj
-        dthd = (ff_w + 2.0 * k2 * ye) / d
-        dthe = dthd - wj
-        dtij = wi - wj
-        dvc = k1 * dxe + dvi * ct - vi * st * dtij - L * dwi * sp - L * wi * cp * dtij
-        dwc = (dvi * st + vi * ct * dtij + L * dwi * cp - L * wi * sp * dtij + k2 * dye + k3 * dthe) / d
-        v1 = 0.5 * (xe * xe + ye * ye) + d * k3 * the * the / (2.0 * k2)
-        return ([xe, ye, the], [xd, yd, thd], [vc, wc], [dvc, dwc], [v1])
-
-    def derivatives(self, t, x, u):
-        core = self._core(x, u)
-        return [(core[10] + 2.0 * self.k2 * core[4]) / self.d]
+        super().__init__(formation_model(), x0=[self.theta_d0], L_d=self.L_d, psi_d=self.psi_d, k1=self.k1,
+                         k2=self.k2, k3=self.k3, d=self.d, d_leader=self.d_leader)

@@ -24,8 +24,11 @@ with the nominal H_bar = M_bar^-1 B_bar, M_bar = diag(m, I - m d^2), B_bar =
 Fuzzy gain: one :class:`~blocks.operators.fuzzy.FuzzyGainScheduler` per channel with
 evenly spaced input peaks on [-s_max, s_max] and output peaks (0, 1/3, 2/3, 1)
 x ``fuzzy_peak``; with Table 2.1 this is K_f = fuzzy_peak min(|S|/s_max, 1),
-so K_f sgn(S) is continuous.  Evaluated in pure Python from the scheduler's
-tables (same numbers, no numpy call per stage).
+so K_f sgn(S) is continuous.  In the equations K_f is a ``Piecewise`` of |S|:
+the linear interpolation of the scheduler's peak gains at its peaks ZO, PS, PM,
+PB (0, s_max/3, 2 s_max/3, s_max), held beyond PB; the peaks and gains are the
+scheduler's numbers, passed as parameters (Table 2.1 is symmetric, so the
+negative half is the mirror image; an asymmetric scheduler is refused).
 
 Realisation of the fractional integral (continuous states, RK4-friendly):
 
@@ -44,22 +47,30 @@ Realisation of the fractional integral (continuous states, RK4-friendly):
   = -K sw(S) still holds exactly for the realised surface.  With the default
   s_fast = 1000 1/s (dt = 1 ms), 1 + lambda g_f is reported as ``gain_fast``.
 * The surface starts at S(0) = e_c(0) (states at 0, the RL convention).
+
+The law is written once in sympy (:func:`sliding_model`, one model per switching law
+and number of modes); the nominal model's m, I, R, r, d, the gains and the SOE
+poles and weights (computed in ``__init__`` by :class:`SOERealization`) are its
+parameters, so a sweep over any of them does not rebuild it.  H_bar^-1 = B_bar^-1
+M_bar = (r/2) [[m, (I - m d^2)/R], [m, -(I - m d^2)/R]] in closed form.
 """
 
 from __future__ import annotations
 
-import bisect
-from math import tanh
+import math
+from functools import cache
 
 import numpy as np
+import sympy as sp
 
-from ...core import Block, BlockError, Parameter, Port, as_vector, check_parameter
+from ...core import BlockError, Parameter, Port, as_vector, check_parameter
 from ...operators.fractional import SOERealization
 from ...operators.fuzzy import FuzzyGainScheduler
 from ...robots.dynamics import RobotParameters
+from ...symbolic import Constraint, Input, Output, State, SymbolicBlock, SymbolicParameter, SymbolicPlant
 from ...units import ACCELERATION, TORQUE, VELOCITY
 
-__all__ = ["IntegralSlidingTorque", "torque_law", "VARIANTS", "nominal_H"]
+__all__ = ["IntegralSlidingTorque", "torque_law", "VARIANTS", "nominal_H", "sliding_model"]
 
 VARIANTS = {
     "ISM": dict(alpha=1.0, switching="sign"),
@@ -67,6 +78,9 @@ VARIANTS = {
     "FISM": dict(alpha=1.0, switching="fuzzy"),
     "FFOISM": dict(alpha=0.2, switching="fuzzy"),
 }
+
+_INF = math.inf
+_FUZZY_PEAKS = 4  # ZO, PS, PM, PB: the half of Table 2.1 that K_f(|S|) needs
 
 
 def nominal_H(m=4.0, I=3.7, R=0.15, r=0.03, d=0.1):
@@ -77,28 +91,93 @@ def nominal_H(m=4.0, I=3.7, R=0.15, r=0.03, d=0.1):
         raise BlockError(f"nominal_H: {e}") from None
 
 
-def _sgn(s):
-    """sign(s) as a float (0 at 0)."""
-    return 1.0 if s > 0 else (-1.0 if s < 0 else 0.0)
+def fuzzy_gain(s_abs, peaks, gains):
+    """K_f(|S|): linear interpolation of ``gains`` at the increasing ``peaks`` (peaks[0] = 0), held beyond
+    the last (Table 2.1's centre-average defuzzification on the half S >= 0), as a sympy ``Piecewise``."""
+    pieces = [(gains[k] + (s_abs - peaks[k]) * (gains[k + 1] - gains[k]) / (peaks[k + 1] - peaks[k]),
+               s_abs <= peaks[k + 1]) for k in range(len(peaks) - 1)]
+    return sp.Piecewise(*pieces, (gains[-1], True))
 
 
-def _interp(s, xs, ys):
-    """Piecewise-linear interpolation with constant extension (np.interp, for one float)."""
-    if s <= xs[0]:
-        return ys[0]
-    if s >= xs[-1]:
-        return ys[-1]
-    i = bisect.bisect_right(xs, s) - 1
-    x0, x1 = xs[i], xs[i + 1]
-    return ys[i] + (s - x0) * (ys[i + 1] - ys[i]) / (x1 - x0)
+@cache
+def sliding_model(switching: str, n_modes: int) -> SymbolicPlant:
+    """Law (2.31) on the surface (2.22) with switching law ``switching`` ('sign', 'tanh', 'fuzzy');
+    ``n_modes = 0``: alpha = 1 (one integrator per channel), else that many SOE modes per channel."""
+    v, w, vc, wc, dvc, dwc = sp.symbols("v w v_c w_c dv_c dw_c", real=True)
+    lam = sp.Symbol("lam", real=True)
+    m, I, R, r, d = sp.symbols("m I R r d", real=True)
+    e = (v - vc, w - wc)                                                  # (2.20)
+    params = [SymbolicParameter(lam, 5e-2, "1/s", 0.0, _INF, "integral gain lambda of the surface (2.22)")]
+    if n_modes == 0:
+        z = [sp.Symbol(f"z{c}", real=True) for c in (1, 2)]
+        states = [State(zc, 0.0, u, f"integral of e_{c}") for c, zc, u in zip((1, 2), z, ("m", "rad"))]
+        integral, rl, gain, dz = z, e, 1, list(e)
+    else:
+        z = [[sp.Symbol(f"z{c}_{i}", real=True) for i in range(1, n_modes + 1)] for c in (1, 2)]
+        poles = [sp.Symbol(f"pole_{i}", real=True) for i in range(1, n_modes + 1)]
+        weights = [sp.Symbol(f"weight_{i}", real=True) for i in range(1, n_modes + 1)]
+        gain = sp.Symbol("gain_fast", real=True)
+        states = [State(zc[i], 0.0, None, f"SOE mode {i + 1} of D^-alpha e_{c + 1}")
+                  for c, zc in enumerate(z) for i in range(n_modes)]
+        integral = [sum(wi * zi for wi, zi in zip(weights, zc)) for zc in z]                   # D^-alpha e
+        rl = [sum(wi * (ec - si * zi) for wi, si, zi in zip(weights, poles, zc)) for ec, zc in zip(e, z)]
+        dz = [ec - si * zi for ec, zc in zip(e, z) for si, zi in zip(poles, zc)]
+        params += [SymbolicParameter(si, 1.0, "1/s", 0.0, _INF, f"SOE pole {i + 1}") for i, si in enumerate(poles)]
+        params += [SymbolicParameter(wi, 1.0, None, 0.0, _INF, f"SOE weight {i + 1}") for i, wi in enumerate(weights)]
+        params.append(SymbolicParameter(gain, 1.0, None, 1.0, _INF, "1 + lambda (sum of w/s of the fast modes)"))
+    S = [gain * ec + lam * ic for ec, ic in zip(e, integral)]            # (2.22), realised
+    if switching == "fuzzy":
+        peaks = [[sp.Symbol(f"fuzzy_peak{c}_{k}", real=True) for k in range(_FUZZY_PEAKS)] for c in (1, 2)]
+        gains = [[sp.Symbol(f"fuzzy_gain{c}_{k}", real=True) for k in range(_FUZZY_PEAKS)] for c in (1, 2)]
+        K = [fuzzy_gain(sp.Abs(Sc), pc, gc) for Sc, pc, gc in zip(S, peaks, gains)]
+        sw = [Kc * sp.sign(Sc) for Kc, Sc in zip(K, S)]
+        for c in range(2):
+            params += [SymbolicParameter(p, k / 3, None, 0.0, _INF, f"fuzzy input peak {k} of channel {c + 1}")
+                       for k, p in enumerate(peaks[c])]
+            params += [SymbolicParameter(g, k / 3, None, 0.0, _INF, f"fuzzy peak gain {k} of channel {c + 1}")
+                       for k, g in enumerate(gains[c])]
+    else:
+        K = list(sp.symbols("K1 K2", real=True))
+        params += [SymbolicParameter(Kc, v0, None, 0.0, _INF, f"switching gain K of channel {c}")
+                   for c, Kc, v0 in zip((1, 2), K, (10.0, 2.0))]
+        if switching == "sign":
+            sw = [Kc * sp.sign(Sc) for Kc, Sc in zip(K, S)]
+        else:
+            phi = list(sp.symbols("phi1 phi2", real=True))
+            sw = [Kc * sp.tanh(Sc / pc) for Kc, Sc, pc in zip(K, S, phi)]
+            params += [SymbolicParameter(pc, 1.0, None, 0.0, _INF, f"boundary layer phi of channel {c} (> 0)")
+                       for c, pc in zip((1, 2), phi)]
+    acc = [dc - (lam * rc + sc) / gain for dc, rc, sc in zip((dvc, dwc), rl, sw)]  # desired dU
+    Ir = I - m * d**2
+    Hinv = sp.Matrix([[m, Ir / R], [m, -Ir / R]]) * r / 2                       # B_bar^-1 M_bar (2.5)
+    tau = Hinv * sp.Matrix(acc)                                                    # (2.31)
+    params += [SymbolicParameter(m, 4.0, "kg", 0.0, _INF, "nominal mass m"),
+               SymbolicParameter(I, 3.7, "kg.m2", 0.0, _INF, "nominal inertia I"),
+               SymbolicParameter(R, 0.15, "m", 0.0, _INF, "nominal half width R"),
+               SymbolicParameter(r, 0.03, "m", 0.0, _INF, "nominal wheel radius r"),
+               SymbolicParameter(d, 0.1, "m", 0.0, _INF, "nominal look-ahead distance d")]
+    return SymbolicPlant(
+        name=f"sliding_{switching}_{n_modes}",
+        description="Integral sliding-mode torque law (2.31) on the surface (2.22)",
+        states=states,
+        inputs=[Input("U", [v, w], 0.0, ("m/s", "rad/s")), Input("U_c", [vc, wc], 0.0, ("m/s", "rad/s")),
+                Input("dU_c", [dvc, dwc], 0.0, ("m/s2", "rad/s2"))],
+        outputs=[Output("tau", list(tau), unit="N.m"), Output("S", S, unit=("m/s", "rad/s")), Output("K", K)],
+        parameters=params,
+        derivatives=dz,
+        constraints=[Constraint(sp.StrictGreaterThan(I - m * d**2, 0), "I - m d^2 > 0 (2.5)"),
+                     Constraint(sp.StrictGreaterThan(R, 0), "R > 0 (B_bar invertible)"),
+                     Constraint(sp.StrictGreaterThan(r, 0), "r > 0")],
+    )
 
 
-class IntegralSlidingTorque(Block):
+class IntegralSlidingTorque(SymbolicBlock):
     """Torque law (2.31) on the surface (2.21)/(2.22); see the module docstring.
 
     Inputs: follower velocities ``U``, kinematic command ``U_c`` and its
     derivative ``dU_c``.  Outputs: wheel torques ``tau = [tau_l, tau_r]``, the
-    surface ``S`` and the switching gain in use ``K`` (per channel).
+    surface ``S`` and the switching gain in use ``K`` (per channel).  States: one
+    integrator per channel (alpha = 1) or the slow SOE modes of each channel.
     """
 
     alpha = Parameter(1.0, None, low=0.0, high=1.0, low_open=True)
@@ -136,14 +215,14 @@ class IntegralSlidingTorque(Block):
         self.fuzzy_s_max = [float(s) for s in as_vector(fuzzy_s_max, 2, "IntegralSlidingTorque: fuzzy_s_max")]
         self.schedulers = [FuzzyGainScheduler(s_max=sm, output_peaks=tuple(kp * c for c in (0, 1 / 3, 2 / 3, 1)))
                            for sm, kp in zip(self.fuzzy_s_max, self.fuzzy_peak)]
-        self._tables = [(list(map(float, f.input_peaks)), list(map(float, f.peak_gains))) for f in self.schedulers]
         H = nominal_H(m, I, R, r, d)
         det = H[0][0] * H[1][1] - H[0][1] * H[1][0]
         self.H = H
         self.Hinv = [[H[1][1] / det, -H[0][1] / det], [-H[1][0] / det, H[0][0] / det]]
+        values = dict(lam=self.lam, m=float(m), I=float(I), R=float(R), r=float(r), d=float(d))
         if self.alpha == 1.0:
             self.poles, self.weights, self.gain_fast = [], [], 1.0
-            self.n_modes = 1
+            self.n_modes = 0
         else:
             soe = SOERealization(-self.alpha, soe_t_min, soe_t_max, soe_tol)
             s, w = soe.poles, soe.weights
@@ -152,59 +231,28 @@ class IntegralSlidingTorque(Block):
             self.weights = [float(v) for v in w[slow]]
             self.gain_fast = 1.0 + self.lam * float(np.sum(w[~slow] / s[~slow]))
             self.n_modes = len(self.poles)
-        self.n_states = 2 * self.n_modes
-
-    def _frac(self, x, e1, e2):
-        """(D^-alpha e, D^(1-alpha) e) of the realised surface, per channel (without the fast gain)."""
-        if self.alpha == 1.0:
-            return float(x[0]), float(x[1]), e1, e2
-        n, s, w = self.n_modes, self.poles, self.weights
-        i1 = i2 = d1 = d2 = 0.0
-        for i in range(n):
-            wi, si, z1, z2 = w[i], s[i], x[i], x[n + i]
-            i1 += wi * z1
-            i2 += wi * z2
-            d1 += wi * (e1 - si * z1)
-            d2 += wi * (e2 - si * z2)
-        return i1, i2, d1, d2
-
-    def surface(self, x, e1, e2):
-        g, lam = self.gain_fast, self.lam
-        i1, i2, d1, d2 = self._frac(x, e1, e2)
-        return g * e1 + lam * i1, g * e2 + lam * i2, d1, d2
-
-    def compute_outputs(self, t, x, u):
-        (v, w), (vc, wc), (dvc, dwc) = u
-        e1, e2 = v - vc, w - wc
-        s1, s2, d1, d2 = self.surface(x, e1, e2)
-        lam, g = self.lam, self.gain_fast
-        if self.switching == "sign":
-            k1, k2 = self.K
-            sw1 = k1 * _sgn(s1)
-            sw2 = k2 * _sgn(s2)
-        elif self.switching == "tanh":
-            k1, k2 = self.K
-            sw1 = k1 * tanh(s1 / self.phi[0])
-            sw2 = k2 * tanh(s2 / self.phi[1])
+            values.update({f"pole_{i}": p for i, p in enumerate(self.poles, 1)},
+                          **{f"weight_{i}": q for i, q in enumerate(self.weights, 1)}, gain_fast=self.gain_fast)
+        if switching == "fuzzy":
+            for c, f in enumerate(self.schedulers, 1):
+                values.update(_half_table(f, c))
         else:
-            (xa, ya), (xb, yb) = self._tables
-            k1, k2 = _interp(s1, xa, ya), _interp(s2, xb, yb)
-            sw1 = k1 * _sgn(s1)
-            sw2 = k2 * _sgn(s2)
-        # desired dU = dU_c - (lambda D^(1-alpha) e + K sw(S)) / g   (g = 1 for alpha = 1)
-        a1 = dvc - (lam * d1 + sw1) / g
-        a2 = dwc - (lam * d2 + sw2) / g
-        Hi = self.Hinv
-        tau = [Hi[0][0] * a1 + Hi[0][1] * a2, Hi[1][0] * a1 + Hi[1][1] * a2]
-        return (tau, [s1, s2], [k1, k2])
+            values.update(K1=self.K[0], K2=self.K[1])
+            if switching == "tanh":
+                values.update(phi1=self.phi[0], phi2=self.phi[1])
+        super().__init__(sliding_model(switching, self.n_modes), **values)
 
-    def derivatives(self, t, x, u):
-        (v, w), (vc, wc), _ = u
-        e1, e2 = v - vc, w - wc
-        if self.alpha == 1.0:
-            return [e1, e2]
-        n, s = self.n_modes, self.poles
-        return [e1 - s[i] * x[i] for i in range(n)] + [e2 - s[i] * x[n + i] for i in range(n)]
+
+def _half_table(scheduler: FuzzyGainScheduler, channel: int) -> dict[str, float]:
+    """The parameters fuzzy_peak{c}_k, fuzzy_gain{c}_k of K_f(|S|): the scheduler's peaks and gains ZO..PB,
+    checked symmetric (mirror image on S < 0), as K_f(|S|) needs."""
+    p, g = np.asarray(scheduler.input_peaks, float), np.asarray(scheduler.peak_gains, float)
+    h = len(p) // 2
+    if p[h] != 0.0 or not (np.array_equal(p[h:], -p[h::-1]) and np.array_equal(g[h:], g[h::-1])):
+        raise BlockError(f"IntegralSlidingTorque: the fuzzy scheduler of channel {channel} is not symmetric "
+                         f"about S = 0 (peaks {p.tolist()}, gains {g.tolist()})")
+    return {**{f"fuzzy_peak{channel}_{k}": float(v) for k, v in enumerate(p[h:])},
+            **{f"fuzzy_gain{channel}_{k}": float(v) for k, v in enumerate(g[h:])}}
 
 
 def torque_law(variant: str, **kw) -> IntegralSlidingTorque:
