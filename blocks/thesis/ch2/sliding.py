@@ -100,15 +100,15 @@ def fuzzy_gain(s_abs, peaks, gains):
 
 
 @cache
-def sliding_model(switching: str, n_modes: int) -> SymbolicPlant:
+def sliding_model(switching: str, n_modes: int | None) -> SymbolicPlant:
     """Law (2.31) on the surface (2.22) with switching law ``switching`` ('sign', 'tanh', 'fuzzy');
-    ``n_modes = 0``: alpha = 1 (one integrator per channel), else that many SOE modes per channel."""
+    ``n_modes = None``: alpha = 1 (one integrator per channel), else that many slow SOE modes per channel."""
     v, w, vc, wc, dvc, dwc = sp.symbols("v w v_c w_c dv_c dw_c", real=True)
     lam = sp.Symbol("lam", real=True)
     m, I, R, r, d = sp.symbols("m I R r d", real=True)
     e = (v - vc, w - wc)                                                  # (2.20)
     params = [SymbolicParameter(lam, 5e-2, "1/s", 0.0, _INF, "integral gain lambda of the surface (2.22)")]
-    if n_modes == 0:
+    if n_modes is None:
         z = [sp.Symbol(f"z{c}", real=True) for c in (1, 2)]
         states = [State(zc, 0.0, u, f"integral of e_{c}") for c, zc, u in zip((1, 2), z, ("m", "rad"))]
         integral, rl, gain, dz = z, e, 1, list(e)
@@ -119,8 +119,8 @@ def sliding_model(switching: str, n_modes: int) -> SymbolicPlant:
         gain = sp.Symbol("gain_fast", real=True)
         states = [State(zc[i], 0.0, None, f"SOE mode {i + 1} of D^-alpha e_{c + 1}")
                   for c, zc in enumerate(z) for i in range(n_modes)]
-        integral = [sum(wi * zi for wi, zi in zip(weights, zc)) for zc in z]                   # D^-alpha e
-        rl = [sum(wi * (ec - si * zi) for wi, si, zi in zip(weights, poles, zc)) for ec, zc in zip(e, z)]
+        integral = [sum((wi * zi for wi, zi in zip(weights, zc)), sp.S.Zero) for zc in z]      # D^-alpha e
+        rl = [sum((wi * (ec - si * zi) for wi, si, zi in zip(weights, poles, zc)), sp.S.Zero) for ec, zc in zip(e, z)]
         dz = [ec - si * zi for ec, zc in zip(e, z) for si, zi in zip(poles, zc)]
         params += [SymbolicParameter(si, 1.0, "1/s", 0.0, _INF, f"SOE pole {i + 1}") for i, si in enumerate(poles)]
         params += [SymbolicParameter(wi, 1.0, None, 0.0, _INF, f"SOE weight {i + 1}") for i, wi in enumerate(weights)]
@@ -157,7 +157,7 @@ def sliding_model(switching: str, n_modes: int) -> SymbolicPlant:
                SymbolicParameter(r, 0.03, "m", 0.0, _INF, "nominal wheel radius r"),
                SymbolicParameter(d, 0.1, "m", 0.0, _INF, "nominal look-ahead distance d")]
     return SymbolicPlant(
-        name=f"sliding_{switching}_{n_modes}",
+        name=f"sliding_{switching}_" + ("integer" if n_modes is None else f"soe{n_modes}"),
         description="Integral sliding-mode torque law (2.31) on the surface (2.22)",
         states=states,
         inputs=[Input("U", [v, w], 0.0, ("m/s", "rad/s")), Input("U_c", [vc, wc], 0.0, ("m/s", "rad/s")),
@@ -222,7 +222,7 @@ class IntegralSlidingTorque(SymbolicBlock):
         values = dict(lam=self.lam, m=float(m), I=float(I), R=float(R), r=float(r), d=float(d))
         if self.alpha == 1.0:
             self.poles, self.weights, self.gain_fast = [], [], 1.0
-            self.n_modes = 0
+            self.n_modes = None
         else:
             soe = SOERealization(-self.alpha, soe_t_min, soe_t_max, soe_tol)
             s, w = soe.poles, soe.weights

@@ -115,6 +115,7 @@ LAWS = {
     "FISM": lambda: torque_law("FISM", fuzzy_s_max=[0.1, 0.3], fuzzy_peak=[6.0, 3.0]),
     "FFOISM": lambda: torque_law("FFOISM", fuzzy_s_max=[0.1, 0.1]),
     "FOISM sign": lambda: torque_law("FFOISM", alpha=0.8, switching="sign", lam=0.3),
+    "FFOISM all modes fast": lambda: torque_law("FFOISM", s_fast=1e-9),                 # no state: S = g e
 }
 # a fractional law with few modes, so that its Jacobians compile fast
 FEW_MODES = dict(alpha=0.5, soe_t_min=0.1, soe_t_max=10.0, soe_tol=1e-2, s_fast=10.0)  # 6 slow modes
@@ -160,6 +161,8 @@ def test_fuzzy_piecewise_is_the_scheduler(S, s_max, peak):
 def test_sliding_structure_is_built_once_and_keeps_its_numbers(laws):
     assert torque_law("ISM", K=[3.0, 1.0], lam=0.2, m=5.0).model is laws["ISM"].model
     assert torque_law("FFOISM", fuzzy_s_max=[0.4, 0.2], fuzzy_peak=[1.0, 1.0]).model is laws["FFOISM"].model
+    fast = laws["FFOISM all modes fast"]
+    assert fast.n_states == 0 and fast.gain_fast > 1.0 and fast.model is not laws["ISM"].model
     ffo = laws["FFOISM"]
     assert ffo.n_states == 2 * ffo.n_modes and ffo.n_modes > 10 and ffo.gain_fast > 1.0
     assert ffo.num.params["pole_1"] == ffo.poles[0] and ffo.num.params["gain_fast"] == ffo.gain_fast
