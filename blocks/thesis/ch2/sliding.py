@@ -51,7 +51,8 @@ Realisation of the fractional integral (continuous states, RK4-friendly):
 The law is written once in sympy (:func:`sliding_model`, one model per switching law
 and number of modes); the nominal model's m, I, R, r, d, the gains and the SOE
 poles and weights (computed in ``__init__`` by :class:`SOERealization`) are its
-parameters, so a sweep over any of them does not rebuild it.  H_bar^-1 = B_bar^-1
+parameters, so a sweep over any of them does not rebuild it (alpha, the SOE range or
+s_fast rebuild it only when the number of slow modes changes).  H_bar^-1 = B_bar^-1
 M_bar = (r/2) [[m, (I - m d^2)/R], [m, -(I - m d^2)/R]] in closed form.
 """
 
