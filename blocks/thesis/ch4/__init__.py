@@ -2,6 +2,7 @@
 
 * :mod:`.parameters`   section 4.4's gains and sample time, and their checks;
 * :mod:`.error_model`  the follower's error model (4.4)-(4.13);
+* :mod:`.discretisation` its closed-form Euler / ZOH discretisation (4.13), (Z1)-(Z2);
 * :mod:`.dsm`          the reaching law (4.15) and DSM (4.17);
 * :mod:`.dpsm`         DPSM (4.18)-(4.25) with input limits (4.27);
 * :mod:`.controllers`  both as discrete blocks: ``DSMFormation``, ``DPSMFormation``;

@@ -15,9 +15,10 @@ velocities (v_l, w_l) and the desired separation L_d, bearing psi_d:
 cos/sin(theta_e), which is also what (4.10) needs, so theta_e is used here.
 
 Linear model (4.11)-(4.13): A_c = [[0, w_d, 0], [-w_d, 0, v_d], [0, 0, 0]],
-B_c = [[-1, 0], [0, 0], [0, -1]], discretised at Ts by python-control's
-``sample_system``: "euler" (A = I + A_c Ts, B = B_c Ts, the thesis' (4.13))
-or "zoh".
+B_c = [[-1, 0], [0, 0], [0, -1]], discretised at Ts: "euler" (A = I + A_c Ts,
+B = B_c Ts, the thesis' (4.13)) or "zoh", both in closed form
+(:mod:`.discretisation`, (Z1)-(Z2)); :func:`discretise` is the general
+python-control path (``sample_system``) those closed forms are tested against.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ from typing import NamedTuple
 import control
 import numpy as np
 
+from .discretisation import discrete_matrices
 from .parameters import check_discretisation, check_scalar, check_vector
 
 __all__ = ["FollowerError", "desired_motion", "formation_error", "feedforward", "error_dynamics",
@@ -135,5 +137,7 @@ def discretise(A_c, B_c, Ts, method="euler"):
 
 
 def discrete_error_model(v_d, w_d, Ts, method="euler"):
-    """(A, B) of (4.13): (4.11) at (v_d, w_d), discretised at Ts."""
-    return discretise(*linearise(v_d, w_d), Ts, method)
+    """(A, B) of (4.13): (4.11) at (v_d, w_d), discretised at Ts in closed form
+    (:func:`.discretisation.discrete_matrices`; equal to ``discretise(*linearise(v_d, w_d),
+    Ts, method)`` to rounding)."""
+    return discrete_matrices(v_d, w_d, Ts, method)
