@@ -1,11 +1,15 @@
 """Chapter-4 leader-follower formation control as diagram blocks.
 
-Discrete blocks (sample time ``Ts``) wrapping the pure-numpy controllers of
-:mod:`.dsm` and :mod:`.dpsm`:
+Discrete blocks (sample time ``Ts``):
 
-* :class:`DSMFormation`: discrete sliding mode (4.17);
+* :class:`DSMFormation`: discrete sliding mode (4.17), a
+  :class:`~blocks.symbolic.SymbolicBlock` of the equations of :mod:`.dsm_model`
+  (validated with the numeric law of :mod:`.dsm`);
 * :class:`DPSMFormation`: discrete predictive sliding mode (4.18)-(4.25), with
-  optional input limits (4.27) that the commanded velocity never leaves;
+  optional input limits (4.27) that the commanded velocity never leaves; a Python
+  block wrapping the numpy/daqp controller of :mod:`.dpsm` (its error (4.6) is the
+  numpy :func:`.error_model.formation_error`, tied to the sympy error by a test; its
+  A, B the closed forms (Z1)-(Z2) of :mod:`.discretisation`);
 
 Controller ports (inputs in this order):
 
@@ -23,9 +27,10 @@ Outputs, computed at each sample hit and held in between (ZOH):
 The error (4.4)-(4.8) is :func:`.error_model.formation_error`.  The
 linear model is built at the first sample's (v_d, w_d) (unless ``v_ref``,
 ``w_ref`` are given) and, with ``relinearise=True`` (default, the thesis'
-A(k)), rebuilt at every sample's (v_d, w_d).  The controller object is created
-afresh at each run (:meth:`start`), so repeated runs are identical; it is
-reachable as ``block.controller`` after the first hit.
+A(k)), rebuilt at every sample's (v_d, w_d).  DPSM: the controller object is
+created afresh at each run (:meth:`start`), so repeated runs are identical; it is
+reachable as ``block.controller`` after the first hit.  DSM: the linearisation
+point is the block's discrete state [v*, w*(, held)] (see :mod:`.dsm_model`).
 """
 
 from __future__ import annotations
@@ -34,8 +39,10 @@ from __future__ import annotations
 import numpy as np
 
 from ...core import Block, BlockError, Parameter, ParameterError, Port, check_parameter
+from ...symbolic import SymbolicBlock
 from .dpsm import DiscretePredictiveSlidingMode
 from .dsm import DiscreteSlidingMode
+from .dsm_model import GAIN_NAMES, dsm_formation_model
 from .error_model import formation_error
 from .parameters import DEFAULT_TS, THESIS_GAINS
 from ...units import ACCELERATION, POSE, VELOCITY
@@ -43,8 +50,21 @@ from ...units import ACCELERATION, POSE, VELOCITY
 __all__ = ["DSMFormation", "DPSMFormation"]
 
 
+def _ports(use_dU):
+    """The controllers' ports (descriptions as the scenarios and docs know them)."""
+    ins = [Port("q_l", 3, POSE, "leader pose"),
+           Port("U_l", 2, VELOCITY, "leader velocities [v_l, w_l]")]
+    if use_dU:
+        ins.append(Port("dU_l", 2, ACCELERATION, "leader accelerations [dv_l, dw_l]"))
+    ins.append(Port("q_f", 3, POSE, "follower pose"))
+    outs = [Port("U", 2, VELOCITY, "commanded follower velocities [v, w] (4.9)"),
+            Port("e", 3, POSE, "formation error (4.6) [x_e, y_e, theta_e]"),
+            Port("E_f", 1, None, "formation error index (4.30), m2 + rad2")]
+    return ins, outs
+
+
 class _FormationController(Block):
-    """Shared ports, error computation and controller life cycle."""
+    """Ports, error computation and controller life cycle of the Python controllers (DPSM)."""
 
     sample_time = Parameter(DEFAULT_TS, "s", low=0.0, low_open=True, doc="sample time Ts")
     L_d = Parameter(1.0, "m", low=0.0, low_open=True, doc="desired separation L_d")
@@ -67,16 +87,8 @@ class _FormationController(Block):
         if (v_ref is None) != (w_ref is None):
             raise BlockError(f"{type(self).__name__}: give both v_ref and w_ref, or neither")
         self.v_ref, self.w_ref = v_ref, w_ref
-        ins = [Port("q_l", 3, POSE, "leader pose"),
-               Port("U_l", 2, VELOCITY, "leader velocities [v_l, w_l]")]
-        if self.use_dU:
-            ins.append(Port("dU_l", 2, ACCELERATION, "leader accelerations [dv_l, dw_l]"))
-        ins.append(Port("q_f", 3, POSE, "follower pose"))
-        self.set_ports(inputs=ins, outputs=[
-            Port("U", 2, VELOCITY, "commanded follower velocities [v, w] (4.9)"),
-            Port("e", 3, POSE, "formation error (4.6) [x_e, y_e, theta_e]"),
-            Port("E_f", 1, None, "formation error index (4.30), m2 + rad2"),
-        ])
+        ins, outs = _ports(self.use_dU)
+        self.set_ports(inputs=ins, outputs=outs)
         self.controller = None
         # Build once now so that bad gains fail at construction, not mid-run (naming the block).
         self._probe(1.0 if v_ref is None else v_ref, 0.0 if w_ref is None else w_ref)
@@ -117,14 +129,25 @@ class _FormationController(Block):
         return self.controller.command(fe.e, fe.v_d, fe.w_d)
 
 
-class DSMFormation(_FormationController):
-    """Discrete sliding-mode formation controller (4.17) at sample time ``Ts``.
+class DSMFormation(SymbolicBlock):
+    """Discrete sliding-mode formation controller (4.17) at sample time ``Ts``, as equations.
 
-    ``u_max``/``u_min`` (optional, not in the thesis' DSM) saturate the
-    command; by default the DSM command is not limited.
+    Inputs ``q_l``, ``U_l`` (, ``dU_l`` with ``use_dU``), ``q_f``; outputs ``U`` (4.9),
+    ``e`` (4.6), ``E_f`` (4.30), computed at the hits and held.  Discrete states: the
+    linearisation point [v*, w*] (and ``held`` with ``relinearise=False``), see
+    :mod:`.dsm_model`, whose `SymbolicPlant` this block runs (one per structure:
+    use_dU, reverse, limits, discretisation, relinearise, Ts).  The gains, L_d, psi_d
+    and the limits are its parameters.  ``u_max``/``u_min`` (optional, not in the
+    thesis' DSM) saturate the command; by default the DSM command is not limited.
+    The gains are checked by building the numeric law :class:`.dsm.DiscreteSlidingMode`
+    at (v_ref, w_ref) (or (1, 0)), so bad gains fail at construction with its message.
     """
 
-    def __init__(self, L_d, psi_d, Ts=DEFAULT_TS, *, u_min=None, u_max=None, **kw):
+    sample_time = Parameter(DEFAULT_TS, "s", low=0.0, low_open=True, doc="sample time Ts")
+    L_d = Parameter(1.0, "m", low=0.0, low_open=True, doc="desired separation L_d")
+
+    def __init__(self, L_d, psi_d, Ts=DEFAULT_TS, *, u_min=None, u_max=None, use_dU=True, reverse=False,
+                 C=None, q_s=None, eps=None, v_ref=None, w_ref=None, relinearise=True, discretisation="euler"):
         self.u_max = None if u_max is None else check_parameter(self, "u_max", u_max, shape=None)
         self.u_min = (None if u_min is None and u_max is None else
                       -self.u_max if u_min is None else check_parameter(self, "u_min", u_min, shape=None))
@@ -132,19 +155,41 @@ class DSMFormation(_FormationController):
             raise BlockError("DSMFormation: u_min needs u_max")
         if self.u_max is not None and not np.all(self.u_min < self.u_max):
             raise BlockError(f"DSMFormation: need u_min < u_max, got {self.u_min} and {self.u_max}")
-        super().__init__(L_d, psi_d, Ts, **kw)
-
-    def _make(self, v_ref, w_ref):
-        c = self._common
-        return DiscreteSlidingMode(self.sample_time, c["C"], c["q_s"], c["eps"], v_ref=v_ref,
-                                   w_ref=w_ref, discretisation=c["discretisation"],
-                                   relinearise=c["relinearise"])
-
-    def _command(self, fe):
-        u = self.controller.command(fe.e, fe.v_d, fe.w_d)
-        if self.u_max is not None:
-            u = np.clip(u, self.u_min, self.u_max)
-        return u
+        Ts = check_parameter(self, "sample_time", Ts)
+        L_d = check_parameter(self, "L_d", L_d)
+        self.psi_d = check_parameter(self, "psi_d", psi_d, unit="rad")
+        self.use_dU, self.reverse, self.relinearise = bool(use_dU), bool(reverse), bool(relinearise)
+        if (v_ref is None) != (w_ref is None):
+            raise BlockError(f"{type(self).__name__}: give both v_ref and w_ref, or neither")
+        self.v_ref, self.w_ref = v_ref, w_ref
+        g = THESIS_GAINS
+        try:
+            law = DiscreteSlidingMode(Ts, g["C"] if C is None else C, g["q_s"] if q_s is None else q_s,
+                                      g["eps"] if eps is None else eps, v_ref=1.0 if v_ref is None else v_ref,
+                                      w_ref=0.0 if w_ref is None else w_ref, discretisation=discretisation,
+                                      relinearise=relinearise)
+        except ValueError as exc:
+            raise ParameterError(f"{self.describe()}: {exc}") from None
+        limited = self.u_max is not None
+        model = dsm_formation_model(self.use_dU, self.reverse, limited, discretisation, self.relinearise, Ts)
+        params = dict(L_d=L_d, psi_d=self.psi_d, Ts=Ts)
+        for key, M in (("C", law.C), ("q_s", law.q_s), ("eps", law.eps)):
+            params.update(zip(GAIN_NAMES[key], (float(v) for v in np.ravel(M))))
+        if limited:
+            lo, hi = np.broadcast_to(self.u_min, 2), np.broadcast_to(self.u_max, 2)
+            params.update(u_min_v=float(lo[0]), u_min_w=float(lo[1]), u_max_v=float(hi[0]), u_max_w=float(hi[1]))
+        if self.relinearise:
+            x0 = [0.0, 0.0]
+        elif v_ref is None:
+            x0 = [0.0, 0.0, 0.0]
+        else:
+            x0 = [law.linearisation_point[0], law.linearisation_point[1], 1.0]
+        super().__init__(model, x0=x0, **params)
+        self.sample_time = Ts
+        self.L_d = L_d
+        ins, outs = _ports(self.use_dU)
+        feed = {p.name: p.depends_on for p in self.outputs}
+        self.set_ports(inputs=ins, outputs=[Port(p.name, p.size, p.unit, p.description, feed[p.name]) for p in outs])
 
 
 class DPSMFormation(_FormationController):

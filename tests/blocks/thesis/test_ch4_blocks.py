@@ -37,17 +37,19 @@ def test_dsm_block_reproduces_class(relinearise):
     rng = np.random.default_rng(1)
     seq = _inputs(rng, 30)
     blk = DSMFormation(L_D, PSI_D, DEFAULT_TS, relinearise=relinearise)
-    blk.start(0.0)
+    x = blk.initial_state()  # the linearisation point (v*, w*(, held)): a discrete state
     ref = None
     for k, (q_l, U_l, dU_l, q_f) in enumerate(seq):
-        U, e, E_f = blk.compute_outputs(k * DEFAULT_TS, None, (q_l, U_l, dU_l, q_f))
+        U, e, E_f = blk.compute_outputs(k * DEFAULT_TS, x, (q_l, U_l, dU_l, q_f))
+        x = blk.update(k * DEFAULT_TS, x, (q_l, U_l, dU_l, q_f))
         fe = formation_error(q_l, U_l, q_f, L_D, PSI_D, dU_l)
         if ref is None:
             ref = DiscreteSlidingMode(DEFAULT_TS, G["C"], G["q_s"], G["eps"], v_ref=fe.v_d,
                                       w_ref=fe.w_d, relinearise=relinearise)
         np.testing.assert_allclose(U, ref.command(fe.e, fe.v_d, fe.w_d), rtol=1e-12, atol=1e-12)
-        np.testing.assert_allclose(e, fe.e, atol=1e-15)
+        np.testing.assert_allclose(e, fe.e, atol=1e-14)
         assert E_f[0] == pytest.approx(float(fe.e @ fe.e))
+        assert x[:2] == pytest.approx(ref.linearisation_point if not relinearise else (fe.v_d, fe.w_d))
 
 
 def test_dpsm_block_reproduces_class_and_limits():
