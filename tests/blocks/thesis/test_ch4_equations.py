@@ -103,3 +103,19 @@ def test_dsm_gain_errors_name_the_block():
         DSMFormation(L_D, PSI_D, C=((1, 0, 0), (2, 0, 0)))
     with pytest.raises(ParameterError, match=r"DSMFormation: q_s must be symmetric"):
         DSMFormation(L_D, PSI_D, q_s=((1, 2), (0, 1)))
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.floats(-100.0, 100.0), st.floats(0.0, 1.0), st.floats(-5.0, 5.0))
+def test_disturbance_equations_are_4_28(t, amplitude, frequency):
+    """The fast Python path against the equations (the model's lambdified outputs)."""
+    from blocks.thesis.ch4.disturbance import KinematicDisturbance, disturbance_model
+    y = KinematicDisturbance(amplitude, frequency).compute_outputs(t, None, ())[0]
+    ref = disturbance_model().numeric({"a": amplitude, "f": frequency}).outputs([], [], t)
+    np.testing.assert_allclose(y, ref, rtol=1e-15, atol=1e-300)
+
+
+def test_disturbance_parameter_errors_name_the_block():
+    from blocks.thesis.ch4.disturbance import KinematicDisturbance
+    with pytest.raises(ParameterError, match=r"KinematicDisturbance: parameter frequency = nan must be finite"):
+        KinematicDisturbance(0.01, math.nan)
