@@ -306,13 +306,19 @@ def _jacobian(f: sp.Matrix, wrt: list) -> sp.Matrix:
     symbols = set().union(*(e.free_symbols for e in f)) | set(wrt)
     real = {s: sp.Dummy(s.name, real=True) for s in symbols if not s.is_real}
     back = {v: k for k, v in real.items()}
-    jac = f.xreplace(real).jacobian([real.get(s, s) for s in wrt])
-    jac = jac.replace(lambda e: isinstance(e, sp.DiracDelta), lambda e: sp.S.Zero)
-    jac = jac.replace(lambda e: isinstance(e, sp.Heaviside),
-                      lambda e: sp.Piecewise((sp.S.One, e.args[0] > 0), (sp.S.Zero, True)))
-    if jac.has(sp.Derivative, sp.Subs):
-        raise ValueError(f"cannot differentiate {f.T} exactly: the Jacobian has unevaluated derivatives")
-    return jac.xreplace(back)
+    column = {s: j for j, s in enumerate(wrt)}
+    jac = sp.zeros(f.rows, len(wrt))
+    for i, row in enumerate(f):  # sparse: only the symbols the entry contains (the others give 0)
+        row_real = row.xreplace(real)
+        for s in sorted(row.free_symbols & column.keys(), key=column.get):
+            d = row_real.diff(real.get(s, s))
+            d = d.replace(lambda e: isinstance(e, sp.DiracDelta), lambda e: sp.S.Zero)
+            d = d.replace(lambda e: isinstance(e, sp.Heaviside),
+                          lambda e: sp.Piecewise((sp.S.One, e.args[0] > 0), (sp.S.Zero, True)))
+            if d.has(sp.Derivative, sp.Subs):
+                raise ValueError(f"cannot differentiate {f.T} exactly: the Jacobian has unevaluated derivatives")
+            jac[i, column[s]] = d.xreplace(back)
+    return jac
 
 
 class SymbolicPlant:
@@ -572,14 +578,17 @@ class SymbolicPlant:
     # -------------------------------------------------------------- structure
     def jacobian_expressions(self) -> dict[str, sp.Matrix]:
         """Exact Jacobians {'dfdx', 'dfdu', 'dgdx', 'dgdu'} as sympy matrices (f: derivatives or updates)."""
-        if "jac" not in self._cache:
-            f = sp.Matrix(self.evolution_expressions) if self.state_symbols else sp.zeros(0, 1)
-            g = sp.Matrix(self.output_expressions) if self.output_expressions else sp.zeros(0, 1)
-            nx, nu, ny = len(self.state_symbols), self.n_inputs, self.n_outputs
-            x, u = list(self.state_symbols), list(self.input_symbols)
-            self._cache["jac"] = {"dfdx": _jacobian(f, x), "dfdu": _jacobian(f, u),
-                                  "dgdx": _jacobian(g, x), "dgdu": _jacobian(g, u)}
-        return self._cache["jac"]
+        return {name: self._jacobian(name) for name in ("dfdx", "dfdu", "dgdx", "dgdu")}
+
+    def _jacobian(self, name: str) -> sp.Matrix:
+        """One of the Jacobians, computed when first asked for (a model with many states has a
+        large df/dx that the feedthrough, read off dg/du, does not need)."""
+        key = ("jac", name)
+        if key not in self._cache:
+            exprs = self.evolution_expressions if name[1] == "f" else self.output_expressions
+            wrt = self.state_symbols if name[-1] == "x" else self.input_symbols
+            self._cache[key] = _jacobian(sp.Matrix(exprs) if exprs else sp.zeros(0, 1), list(wrt))
+        return self._cache[key]
 
     def _dependencies(self, dx: sp.Matrix, du: sp.Matrix) -> tuple[tuple[Dependency, ...], ...]:
         params = set(self.parameter_symbols)
@@ -614,7 +623,8 @@ class SymbolicPlant:
         """Output port -> input ports it depends on directly (direct feedthrough)."""
         port_of_input = [s.port for s in self.input_scalars]
         result: dict[str, list[str]] = {port.name: [] for port in self.outputs}
-        for scalar, deps in zip(self.output_scalars, self.output_dependencies):
+        on_inputs = self._dependencies(sp.zeros(self.n_outputs, 0), self._jacobian("dgdu"))
+        for scalar, deps in zip(self.output_scalars, on_inputs):
             for dep in deps:
                 if dep.known == "input":
                     in_port = port_of_input[dep.index]
@@ -656,7 +666,6 @@ class SymbolicPlant:
         if key not in self._cache:
             time = self.time if self.time is not None else sp.Dummy("t")
             args = (time, list(self.state_symbols), list(self.input_symbols), list(self.parameter_symbols))
-            jac = self.jacobian_expressions()
 
             def compile_(exprs: Sequence[sp.Expr]) -> Callable:
                 exprs = list(exprs)
@@ -667,11 +676,11 @@ class SymbolicPlant:
             def compile_matrix(m: sp.Matrix) -> tuple[Callable, int, int]:
                 return compile_(list(m)), m.rows, m.cols
 
-            self._cache[key] = {
-                "f": compile_(self.evolution_expressions),
-                "g": compile_(self.output_expressions),
-                **{name: compile_matrix(m) for name, m in jac.items()},
-            }
+            self._cache[key] = _LazyFunctions(
+                {"f": lambda: compile_(self.evolution_expressions),
+                 "g": lambda: compile_(self.output_expressions),
+                 **{name: (lambda name=name: compile_matrix(self._jacobian(name)))
+                    for name in ("dfdx", "dfdu", "dgdx", "dgdu")}})
         return self._cache[key]
 
     def numeric(self, params: Mapping[str, float] | None = None, backend: str = "math") -> "NumericPlant":
@@ -685,6 +694,19 @@ class SymbolicPlant:
         if backend not in _BACKENDS:
             raise ValueError(f"plant '{self.name}': unknown backend {backend!r}; use one of {_BACKENDS}")
         return NumericPlant(self, self.parameter_values(params), backend)
+
+
+class _LazyFunctions(dict):
+    """Compiled functions, each built on first access from its builder (a Jacobian of a model
+    with many states is a large function: compiled only if used)."""
+
+    def __init__(self, builders: Mapping[str, Callable[[], Any]]) -> None:
+        super().__init__()
+        self._builders = dict(builders)
+
+    def __missing__(self, key: str) -> Any:
+        value = self[key] = self._builders[key]()
+        return value
 
 
 class NumericPlant:
@@ -705,7 +727,7 @@ class NumericPlant:
         self.n_states, self.n_inputs, self.n_outputs = plant.n_states, plant.n_inputs, plant.n_outputs
         fns = plant._compiled(backend)
         self._f, self._g = fns["f"], fns["g"]
-        self._jac = {k: fns[k] for k in ("dfdx", "dfdu", "dgdx", "dgdu")}
+        self._jac = fns  # the Jacobians are compiled when first asked for
 
     def __repr__(self) -> str:
         return f"NumericPlant({self.plant.name!r}, {self.params}, backend={self.backend!r})"

@@ -36,10 +36,10 @@ def test_transformation_block_alone_inverts_the_model():
     rob = DynamicRobots(N, rng.normal(size=(N, 2)), rng.normal(size=N), body0=rng.normal(size=(N, 2)))
     tf = InputTransformation(N)
     x = rob.initial_state()
-    body = rob.compute_outputs(0, x, None)[2]
+    body = np.asarray(rob.compute_outputs(0, x, None)[2])  # lists from the symbolic blocks
     u = rng.normal(size=2 * N)
-    tau = tf.compute_outputs(0, None, (u, body))[0]
-    dx = rob.derivatives(0, x, (tau, np.zeros(3 * N)))
+    tau = np.asarray(tf.compute_outputs(0, None, (u, body))[0])
+    dx = np.asarray(rob.derivatives(0, x, (tau, np.zeros(3 * N))))
     # head acceleration from (3.6): d/dt (H U) = H dU/dt + sigma
     from blocks.thesis.ch3 import laws as cl
     from blocks.robots import dynamics as dyn

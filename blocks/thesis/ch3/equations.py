@@ -1,0 +1,41 @@
+"""What chapter 3's N-robot blocks share when written as equations (sympy).
+
+* :data:`SYMBOLIC_MAX_ROBOTS`: above this N a chapter-3 block keeps its hand-written numpy
+  path and builds no model (the model's exact Jacobians cost O(N^2) sympy entries: see the
+  numbers in README, "Notes on the thesis", chapter 3); :func:`wants_equations` decides.
+* :func:`indexed`: the per-robot copies ``name_1 .. name_N`` of a symbol.
+* :func:`declared_ports`: a symbolic block's ports re-declared with the block's own
+  descriptions and port units, keeping the feedthrough its model derived.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from ...core import Port
+
+__all__ = ["SYMBOLIC_MAX_ROBOTS", "wants_equations", "indexed", "declared_ports"]
+
+SYMBOLIC_MAX_ROBOTS = 20
+"""Largest N for which the chapter-3 blocks are built from their equations (else numpy)."""
+
+
+def wants_equations(n: int) -> bool:
+    """True when a block of ``n`` robots is built from its equations (n <= SYMBOLIC_MAX_ROBOTS)."""
+    return n <= SYMBOLIC_MAX_ROBOTS
+
+
+def indexed(name: str, n: int, **assumptions) -> list[sp.Symbol]:
+    """``[name_1, ..., name_n]`` (real by default)."""
+    assumptions.setdefault("real", True)
+    return [sp.Symbol(f"{name}_{i + 1}", **assumptions) for i in range(n)]
+
+
+def declared_ports(block, inputs: list[Port], outputs: list[Port]) -> None:
+    """Set ``block``'s ports to ``inputs``/``outputs`` (names and sizes must match the model's),
+    each output keeping the ``depends_on`` the model's expressions gave it."""
+    deps = {p.name: p.depends_on for p in block.outputs}
+    if [p.name for p in block.inputs] != [p.name for p in inputs] or sorted(deps) != sorted(p.name for p in outputs):
+        raise AssertionError(f"{type(block).__name__}: declared ports do not match the model's")  # pragma: no cover
+    block.set_ports(inputs=inputs,
+                    outputs=[Port(p.name, p.size, p.unit, p.description, depends_on=deps[p.name]) for p in outputs])
