@@ -30,6 +30,14 @@ Readings (see also blocks.thesis.ch3.laws):
   make the RL derivative infinite at ``t = 0``.
 * ``Delta_hat`` of (3.24) is a discrete state integrated by forward Euler at
   the sample time, ``Delta_hat(0) = 0`` by default.
+
+Equations: :func:`blocks.thesis.ch3.controller_model.controller_model` writes all three laws
+as one discrete symbolic model for a given graph. SOCA and DSMC (N <= SYMBOLIC_MAX_ROBOTS) run
+from it (a :class:`~blocks.symbolic.SymbolicBlock`; one discrete flag state, since a sampled
+model needs one). ADFOFTSMC keeps the numpy path below (``model`` is None): its model has
+``2N (n_exp + 2) + 1`` discrete states (541 for the hexagon, n_exp = 52 SOE exponentials) and
+building the block from it (exact Jacobians, lambdify) takes over a minute for N = 5; the
+model is tied to this path by ``tests/blocks/thesis/test_ch3_controller_equations.py``.
 """
 
 from __future__ import annotations
@@ -41,8 +49,11 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
 from . import laws as cl
-from ...core import Block, BlockError, Port, check_parameter
+from ...core import BlockError, Port, check_parameter
 from ...operators.fractional import fractional_operator
+from ...symbolic import SymbolicBlock
+from .controller_model import controller_model
+from .equations import declared_ports, wants_equations
 from .signals import network_signal
 from .topology import CommunicationGraph
 
@@ -51,7 +62,7 @@ __all__ = ["FormationController", "CONTROLLERS"]
 CONTROLLERS = ("SOCA", "DSMC", "ADFOFTSMC")
 
 
-class FormationController(Block):
+class FormationController(SymbolicBlock):
     """Distributed formation law for N followers, one sampled block (see the module docstring).
 
     ``law``: ``"SOCA"`` (:func:`~blocks.thesis.ch3.laws.soca`, kp, kv),
@@ -126,6 +137,57 @@ class FormationController(Block):
                      Port("S", 2 * N, None, "sliding surface"),
                      Port("bound", 2 * N, None, "switching gain Delta_hat")])
         self._S = np.zeros((N, 2))
+        self.model = None
+        if law != "ADFOFTSMC" and wants_equations(N):
+            ports = (list(self.inputs), list(self.outputs))
+            super().__init__(self._model(), **self.model_parameters())
+            # the outputs' feedthrough as today (all inputs): the model's, read off the a.e.
+            # Jacobian, misses the dependence through sign(S) (d sign/dS = 0 a.e.)
+            declared_ports(self, *ports, keep_feedthrough=False)
+
+    # -- the equations ----------------------------------------------------------
+    def _structure(self):
+        """The graph's pattern: edges (i, j) with a_ij > 0, pinned i, non-zeros of (L + B)^{-1}."""
+        A, N = self.graph.adjacency, self.N
+        edges = tuple((i, j) for i in range(N) for j in range(N) if A[i, j] > 0)
+        pins = tuple(i for i in range(N) if self.b[i] > 0)
+        inv = self.inverse()
+        inverse = tuple((i, j) for i in range(N) for j in range(N) if inv is not None and inv[i, j] != 0)
+        return edges, pins, inverse
+
+    def inverse(self):
+        """``(L + B)^{-1}`` as today's sparse LU gives it (None for SOCA: not used)."""
+        return None if self._lu is None else self._lu.solve(np.eye(self.N))
+
+    def _model(self, n_exp: int = 0):
+        g = self.gains
+        return controller_model(self.law, self.N, *self._structure(), self.sample_time, n_exp,
+                                g["switching"], g["coupling"], g["boundary_layer"] > 0)
+
+    def model_parameters(self) -> dict:
+        """The values of :meth:`_model`'s parameters: offsets, graph numbers, gains (and SOE numbers)."""
+        g, N = self.gains, self.N
+        edges, pins, inverse = self._structure()
+        p = {f"f_{c}_{i + 1}": float(self.f[i, k]) for i in range(N) for k, c in enumerate("xy")}
+        p.update({f"a_{i + 1}_{j + 1}": float(self.graph.adjacency[i, j]) for i, j in edges})
+        p.update({f"b_{i + 1}": float(self.b[i]) for i in pins})
+        inv = self.inverse()
+        p.update({f"m_{i + 1}_{j + 1}": float(inv[i, j]) for i, j in inverse})
+        if self.law == "SOCA":
+            p.update(kp=g["kp"], kv=g["kv"])
+        elif self.law == "DSMC":
+            p.update(lam=g["lam"], k=g["k"])
+        else:
+            p.update(alpha1=g["alpha1"], alpha2=g["alpha2"], beta=g["beta1"] / g["beta2"], gamma=g["gamma"],
+                     eps=g["eps"], factor=g["factor"])
+            if self._dop is not None and self._dop.kernel is not None:
+                d = self._dop
+                for m, (w, e, q) in enumerate(zip(d._w, d._e, d._q0)):
+                    p.update({f"soe_w_{m + 1}": float(w), f"soe_g_{m + 1}": float(e), f"soe_q_{m + 1}": float(q)})
+                p["soe_loc"] = float(d._loc)
+        if g["boundary_layer"] > 0:
+            p["phi"] = g["boundary_layer"]
+        return p
 
     # -- locality ---------------------------------------------------------------
     def depends_on(self, i: int) -> dict:
@@ -136,6 +198,8 @@ class FormationController(Block):
                 "neighbour_inputs": nb if self.law != "SOCA" else ()}
 
     def initial_state(self):
+        if self.model is not None:
+            return SymbolicBlock.initial_state(self)
         return np.full(self.n_dstates, self.bound0)
 
     def start(self, t0):
@@ -156,6 +220,8 @@ class FormationController(Block):
         return self._lu.solve(r + self.b[:, None] * un)
 
     def compute_outputs(self, t, xd, u):
+        if self.model is not None:
+            return SymbolicBlock.compute_outputs(self, t, xd, u)
         N, g = self.N, self.gains
         z = np.asarray(u[0], dtype=float).reshape(N, 2)
         v = np.asarray(u[1], dtype=float).reshape(N, 2)
@@ -186,6 +252,8 @@ class FormationController(Block):
         return out.ravel(), e.ravel(), S.ravel(), np.array(K, dtype=float).ravel()
 
     def update(self, t, xd, u):
+        if self.model is not None:
+            return self._f(t, xd, self._flat(u), self.params_values)
         g = self.gains
         K = np.asarray(xd, dtype=float)
         A = np.abs(self._S)

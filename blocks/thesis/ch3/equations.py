@@ -31,10 +31,11 @@ def indexed(name: str, n: int, **assumptions) -> list[sp.Symbol]:
     return [sp.Symbol(f"{name}_{i + 1}", **assumptions) for i in range(n)]
 
 
-def declared_ports(block, inputs: list[Port], outputs: list[Port]) -> None:
+def declared_ports(block, inputs: list[Port], outputs: list[Port], keep_feedthrough: bool = True) -> None:
     """Set ``block``'s ports to ``inputs``/``outputs`` (names and sizes must match the model's),
-    each output keeping the ``depends_on`` the model's expressions gave it."""
-    deps = {p.name: p.depends_on for p in block.outputs}
+    each output keeping the ``depends_on`` the model's expressions gave it (``keep_feedthrough``),
+    else the one declared in ``outputs``."""
+    deps = {p.name: p.depends_on for p in (block.outputs if keep_feedthrough else outputs)}
     if [p.name for p in block.inputs] != [p.name for p in inputs] or sorted(deps) != sorted(p.name for p in outputs):
         raise AssertionError(f"{type(block).__name__}: declared ports do not match the model's")  # pragma: no cover
     block.set_ports(inputs=inputs,

@@ -70,14 +70,14 @@ def test_controller_reads_only_neighbours():
         c = FormationController(g, f, law)
         z, v = rng.normal(size=10), rng.normal(size=10)
         lead = (np.array([0.3, 0.1]), np.array([0.25, 0.0]), np.zeros(2))
-        e1 = c.compute_outputs(0, c.initial_state(), (z, v, *lead))[1].reshape(5, 2)
+        e1 = np.asarray(c.compute_outputs(0, c.initial_state(), (z, v, *lead))[1]).reshape(5, 2)
         for i in range(5):
             info = c.depends_on(i)
             others = [j for j in range(5) if j != i and j not in info["neighbours"]]
             z2 = z.copy().reshape(5, 2)
             z2[others] += 10.0
             c.start(0)
-            e2 = c.compute_outputs(0, c.initial_state(), (z2.ravel(), v, *lead))[1].reshape(5, 2)
+            e2 = np.asarray(c.compute_outputs(0, c.initial_state(), (z2.ravel(), v, *lead))[1]).reshape(5, 2)
             np.testing.assert_array_equal(e1[i], e2[i])
     c = FormationController(g, f, "DSMC")
     assert c.depends_on(3) == {"neighbours": (1, 4), "pinned": False, "neighbour_inputs": (1, 4)}
