@@ -37,7 +37,7 @@ from it (a :class:`~blocks.symbolic.SymbolicBlock`; one discrete flag state, sin
 model needs one). ADFOFTSMC keeps the numpy path below (``model`` is None): its model has
 ``2N (n_exp + 2) + 1`` discrete states (541 for the hexagon, n_exp = 52 SOE exponentials) and
 building the block from it (exact Jacobians, lambdify) takes over a minute for N = 5; the
-model is tied to this path by ``tests/blocks/thesis/test_ch3_controller_equations.py``.
+model is not yet tied to this path by a test (to do: compare at small N and a short SOE).
 """
 
 from __future__ import annotations
