@@ -307,13 +307,19 @@ def _jacobian(f: sp.Matrix, wrt: list) -> sp.Matrix:
     symbols = set().union(*(e.free_symbols for e in f)) | set(wrt)
     real = {s: sp.Dummy(s.name, real=True) for s in symbols if not s.is_real}
     back = {v: k for k, v in real.items()}
-    jac = f.xreplace(real).jacobian([real.get(s, s) for s in wrt])
-    jac = jac.replace(lambda e: isinstance(e, sp.DiracDelta), lambda e: sp.S.Zero)
-    jac = jac.replace(lambda e: isinstance(e, sp.Heaviside),
-                      lambda e: sp.Piecewise((sp.S.One, e.args[0] > 0), (sp.S.Zero, True)))
-    if jac.has(sp.Derivative, sp.Subs):
-        raise ValueError(f"cannot differentiate {f.T} exactly: the Jacobian has unevaluated derivatives")
-    return jac.xreplace(back)
+    column = {s: j for j, s in enumerate(wrt)}
+    jac = sp.zeros(f.rows, len(wrt))
+    for i, row in enumerate(f):  # sparse: only the symbols the entry contains (the others give 0)
+        row_real = row.xreplace(real)
+        for s in sorted(row.free_symbols & column.keys(), key=column.get):
+            d = row_real.diff(real.get(s, s))
+            d = d.replace(lambda e: isinstance(e, sp.DiracDelta), lambda e: sp.S.Zero)
+            d = d.replace(lambda e: isinstance(e, sp.Heaviside),
+                          lambda e: sp.Piecewise((sp.S.One, e.args[0] > 0), (sp.S.Zero, True)))
+            if d.has(sp.Derivative, sp.Subs):
+                raise ValueError(f"cannot differentiate {f.T} exactly: the Jacobian has unevaluated derivatives")
+            jac[i, column[s]] = d.xreplace(back)
+    return jac
 
 
 class SymbolicPlant:
@@ -590,48 +596,46 @@ class SymbolicPlant:
         """Exact Jacobians {'dfdx', 'dfdu', 'dgdx', 'dgdu'} as sympy matrices (f: derivatives or updates)."""
         return {name: self.jacobian(name) for name in _JACOBIANS}
 
-    def _dependencies(self, dx: sp.Matrix, du: sp.Matrix) -> tuple[tuple[Dependency, ...], ...]:
+    def _dependencies(self, exprs, dx: sp.Matrix, du: sp.Matrix) -> tuple[tuple[Dependency, ...], ...]:
+        """Each expression's dependencies: structural (the symbol appears in it; a discontinuous
+        sign(e) depends on e although its derivative is 0 almost everywhere), of the kind its
+        Jacobian entry shows (a zero entry: "dependent")."""
         params = set(self.parameter_symbols)
         rows = []
-        for i in range(dx.rows):
+        for i, expr in enumerate(exprs):
+            free_here = expr.free_symbols
             deps = []
-            for known, matrix in (("state", dx), ("input", du)):
-                for j in range(matrix.cols):
-                    entry = matrix[i, j]
-                    if entry == 0:
+            for known, matrix, symbols in (("state", dx, self.state_symbols), ("input", du, self.input_symbols)):
+                for j, symbol in enumerate(symbols):
+                    if symbol not in free_here:
                         continue
+                    entry = matrix[i, j]
                     free = entry.free_symbols
-                    kind = "constant" if not free else "tunable" if free <= params else "dependent"
+                    kind = ("dependent" if entry == 0 else "constant" if not free else
+                            "tunable" if free <= params else "dependent")
                     deps.append(Dependency(known, j, kind))
             rows.append(tuple(deps))
         return tuple(rows)
 
     @property
     def derivative_dependencies(self) -> tuple[tuple[Dependency, ...], ...]:
-        """For each state derivative, the states and inputs it depends on."""
-        jac = self.jacobian_expressions()
-        return self._dependencies(jac["dfdx"], jac["dfdu"])
+        """For each state derivative (or update), the states and inputs it depends on."""
+        return self._dependencies(self.evolution_expressions, self.jacobian("dfdx"), self.jacobian("dfdu"))
 
     @property
     def output_dependencies(self) -> tuple[tuple[Dependency, ...], ...]:
         """For each scalar output, the states and inputs it depends on."""
-        jac = self.jacobian_expressions()
-        return self._dependencies(jac["dgdx"], jac["dgdu"])
+        return self._dependencies(self.output_expressions, self.jacobian("dgdx"), self.jacobian("dgdu"))
 
     @property
     def feedthrough(self) -> dict[str, tuple[str, ...]]:
-        """Output port -> input ports it depends on directly (direct feedthrough)."""
-        port_of_input = [s.port for s in self.input_scalars]
-        result: dict[str, list[str]] = {port.name: [] for port in self.outputs}
-        input_dependencies = self._dependencies(sp.zeros(self.n_outputs, 0), self.jacobian("dgdu"))
-        for scalar, deps in zip(self.output_scalars, input_dependencies):
-            for dep in deps:
-                if dep.known == "input":
-                    in_port = port_of_input[dep.index]
-                    if in_port not in result[scalar.port]:
-                        result[scalar.port].append(in_port)
-        order = [p.name for p in self.inputs]
-        return {k: tuple(sorted(v, key=order.index)) for k, v in result.items()}
+        """Output port -> input ports it depends on directly (direct feedthrough): an input port
+        whose symbols appear in the port's expressions (no Jacobian needed)."""
+        result = {}
+        for port in self.outputs:
+            free = set().union(*(e.free_symbols for e in port.expressions))
+            result[port.name] = tuple(p.name for p in self.inputs if free & set(p.symbols))
+        return result
 
     @property
     def has_direct_feedthrough(self) -> bool:
