@@ -69,7 +69,8 @@ class SymbolicBlock(Block):
         return self.x0.copy()
 
     def as_symbolic(self):
-        return self
+        """Itself (a subclass that keeps a numeric fast path without equations sets ``model = None``)."""
+        return self if self.model is not None else None
 
     def compute_outputs(self, t, x, u):
         y = self._g(t, () if x is None else x, self._u0 if u is None else self._flat(u), self.params_values)

@@ -118,7 +118,7 @@ class FusedSource:
         self.n_dstates = n
         self.runs = self._runs()
         self.folded = self._fold()
-        self.whole = (len(self.runs) == 1 and set(forms) == set(compiled.blocks)) or not compiled.blocks
+        self.whole = set(forms) == set(compiled.blocks)  # then the stepping loop may run in C
         self.text = self._text()
 
     def _runs(self) -> list[Run]:
@@ -133,6 +133,7 @@ class FusedSource:
                 current = Run(len(runs))
                 runs.append(current)
             current.nodes.append(node)
+        self.in_runs = set().union(*(run.blocks for run in runs))  # what Python does not evaluate
         for run in runs:
             inside = run.blocks
             for node in run.nodes:
@@ -145,7 +146,7 @@ class FusedSource:
                     if port.name not in read:
                         continue
                     src = self.c.connections[(b, port.name)]
-                    if src[0] not in self.forms and src not in run.ext:
+                    if src[0] not in self.in_runs and src not in run.ext:
                         run.ext.append(src)
             del inside
         return runs
@@ -171,7 +172,7 @@ class FusedSource:
             if form.n_states:
                 for port in self.c.blocks[b].inputs:
                     src = self.c.connections[(b, port.name)]
-                    if src[0] not in self.forms and src not in ext:
+                    if src[0] not in self.in_runs and src not in ext:
                         ext.append(src)
         return ext
 

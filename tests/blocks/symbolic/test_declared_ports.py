@@ -40,7 +40,7 @@ def test_declared_ports_must_be_the_model_ports():
 def test_jacobians_one_at_a_time():
     m = model()
     SymbolicBlock(m)
-    assert ("jac", "dgdu") in m._cache and ("jac", "dfdx") not in m._cache       # the block needed dgdu only
+    assert not any(k[0] == "jac" for k in m._cache)  # the block needs no Jacobian: feedthrough is structural
     assert m.jacobian("dgdx") == sp.Matrix([[1], [1]]) and m.jacobian_expressions()["dfdu"] == sp.Matrix([[1]])
     with pytest.raises(KeyError, match="no Jacobian 'dydx'; choose one of"):
         m.jacobian("dydx")

@@ -200,3 +200,20 @@ def test_discrete_blocks_in_the_c_loop_hit_hold_and_update_as_in_python(t_end, o
     same(simulate(d, t_end, 1e-3, backend="python"), simulate(compiled, t_end, 1e-3))
     same(simulate(d, t_end, 1e-3, backend="python", log_interval=0.005),
          simulate(compiled, t_end, 1e-3, log_interval=0.005))
+
+
+def test_a_wholly_fused_diagram_with_sampled_blocks_under_scipy_runs_the_fused_runs_around_them():
+    d = Diagram("sampled loop")
+    d.add("m", SymbolicBlock(oscillator()))
+    d.add("pi", SymbolicBlock(discrete_pi(0.01)))
+    d.add("ref", Constant(0.25))
+    d.add("err", Sum("+-"))
+    d.connect("m.pos", "err.u1")
+    d.connect("ref.y", "err.u2")
+    d.connect("err.y", "pi.e")
+    d.connect("pi.F", "m.F")
+    compiled = compile_diagram(d, 1e-3, backend="c")
+    runs = compiled.native.source.runs  # the sampled PI evaluated in Python, its output read by the run
+    assert len(runs) == 1 and ("pi", "F") in runs[0].ext and "pi" not in runs[0].blocks
+    same(simulate(d, 1.0, 1e-3, solver="RK45", backend="python"), simulate(compiled, 1.0, 1e-3, solver="RK45"),
+         rel=1e-12)

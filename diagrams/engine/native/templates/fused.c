@@ -17,6 +17,8 @@
  *           when the diagram is not wholly fused (the loop is then not used)
  *   @UPDATES@  the sampled blocks' discrete updates, each at its hits
  * end of template notes */
+#define _DEFAULT_SOURCE   /* M_PI, M_PI_2, ... (sympy prints constants as these macros) */
+#define _USE_MATH_DEFINES
 #include <math.h>
 #include <string.h>
 
