@@ -64,7 +64,8 @@ def cluster(compiled, forms: dict) -> list:
     def fused(i):
         comp, loop = comps[i]
         node = comp[0]
-        return not loop and (node[1] if isinstance(node, tuple) else node) in forms
+        b = node[1] if isinstance(node, tuple) else node
+        return not loop and b in forms and b not in compiled.timing  # sampled ones are never in a run
 
     ready, order = [i for i in succ if indegree[i] == 0], []
     while ready:
@@ -159,7 +160,7 @@ class FusedSource:
         last = self.runs[-1]
         nodes = [comp[0] for comp, _ in self.components]
         before = {n[1] if isinstance(n, tuple) else n for n in nodes[:nodes.index(last.nodes[0])]}
-        if not all(sig[0] in before or sig[0] in self.c.timing for sig in self.derivative_ext):
+        if not all(sig[0] in before for sig in self.derivative_ext):
             return False
         last.ext += [sig for sig in self.derivative_ext if sig not in last.ext]
         return True

@@ -213,7 +213,8 @@ def test_a_wholly_fused_diagram_with_sampled_blocks_under_scipy_runs_the_fused_r
     d.connect("err.y", "pi.e")
     d.connect("pi.F", "m.F")
     compiled = compile_diagram(d, 1e-3, backend="c")
-    runs = compiled.native.source.runs  # the sampled PI evaluated in Python, its output read by the run
-    assert len(runs) == 1 and ("pi", "F") in runs[0].ext and "pi" not in runs[0].blocks
+    source = compiled.native.source  # the sampled PI evaluated in Python after the run, read by the derivatives
+    assert len(source.runs) == 1 and "pi" not in source.runs[0].blocks and not source.folded
+    assert source.derivative_ext == [("pi", "F")]
     same(simulate(d, 1.0, 1e-3, solver="RK45", backend="python"), simulate(compiled, 1.0, 1e-3, solver="RK45"),
          rel=1e-12)
