@@ -6,12 +6,16 @@ numerics; :mod:`.robots` the robot domain; :mod:`.thesis` each chapter's laws an
 """
 
 from .core import Block, BlockError, Parameter, ParameterError, Port, TerminateSimulation
-from .library import (Clock, Constant, Delay, Demux, FromArray, Gain, Integrator, Mux, Product, Saturation, Sine,
-                      StateSpace, Step, Sum, TransferFunction, UniformNoise, ZeroOrderHold)
+from .library import (PID, Abs, Chirp, Clock, Constant, DeadZone, Delay, Demux, FromArray, Function, Gain, Integrator,
+                      Lookup1D, Lookup2D, MinMax, Mux, Product, Pulse, Quantizer, Ramp, RateLimiter, Relay, Saturation,
+                      Sign, Sine, StateSpace, Step, Sum, Switch, TransferFunction, TransportDelay, UniformNoise,
+                      WhiteNoise, ZeroOrderHold)
 
 __all__ = [
     "Block", "BlockError", "Parameter", "ParameterError", "Port", "TerminateSimulation",
     "Clock", "Constant", "FromArray", "Sine", "Step",
     "Gain", "Product", "Saturation", "Sum", "Demux", "Mux",
     "Delay", "Integrator", "ZeroOrderHold", "StateSpace", "TransferFunction", "UniformNoise",
+    "Ramp", "Pulse", "Chirp", "WhiteNoise", "PID", "RateLimiter", "DeadZone", "Quantizer", "Switch", "MinMax",
+    "Abs", "Sign", "Relay", "Lookup1D", "Lookup2D", "TransportDelay", "Function",
 ]

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from ..core import Block, BlockError, Port, as_vector, check_parameter
+from ..core import Block, BlockError, Parameter, Port, as_vector, check_parameter
 
-__all__ = ["UniformNoise"]
+__all__ = ["UniformNoise", "WhiteNoise"]
 
 
 class UniformNoise(Block):
@@ -50,6 +52,49 @@ class UniformNoise(Block):
             self._bits.advance(k * self.size)
         self._next = k + 1
         return self.low + self._range * self._gen.random(self.size)
+
+    def compute_outputs(self, t, x, u):
+        return (self.value(max(0, round((t - self.offset) / self.sample_time))),)
+
+
+class WhiteNoise(Block):
+    """Band-limited white noise (Simulink's Band-Limited White Noise): Gaussian values of variance
+    ``power / sample_time``, a new one every ``sample_time`` (the correlation time), held between hits.
+
+    Output ``y`` (``size``, ``unit``); no inputs, no states. ``power`` is the height of the noise's
+    power spectral density (unit² / Hz; Simulink's "noise power"): over frequencies well below
+    1/``sample_time``, a continuous system driven by this output sees white noise of that density.
+    The value at hit ``k = round((t - offset) / Ts)`` depends on ``(seed, k)`` only: numpy's PCG64
+    stream seeded with ``seed`` and advanced to draw ``2 k size`` gives ``2 size`` doubles r, s, and
+    each component is ``sqrt(-2 ln(1 - r)) cos(2 pi s)`` (Box-Muller) times ``sqrt(power / Ts)``, so
+    the same seed gives the same bits whatever the call order, restarts or master step.
+    """
+
+    power = Parameter(0.1, None, low=0.0, doc="noise power: the power spectral density's height (unit^2/Hz)")
+
+    def __init__(self, power=0.1, sample_time: float = 0.1, seed: int = 0, size: int = 1, offset: float = 0.0,
+                 unit: str | None = None):
+        self.power = power
+        self.size = check_parameter(self, "size", size, integer=True, low=1)
+        self.seed = check_parameter(self, "seed", seed, integer=True, low=0)
+        self.sample_time = check_parameter(self, "sample_time", sample_time, unit="s", low=0.0, low_open=True)
+        self.offset = check_parameter(self, "offset", offset, unit="s")
+        self._bits = np.random.PCG64(self.seed)
+        self._state0 = self._bits.state
+        self._gen = np.random.Generator(self._bits)
+        self._next = 0
+        self.set_ports(outputs=[Port("y", self.size, unit, "band-limited white noise", depends_on=())])
+
+    def value(self, k: int) -> np.ndarray:
+        """The output at hit ``k``."""
+        k = int(k)
+        if k != self._next:
+            self._bits.state = self._state0
+            self._bits.advance(2 * k * self.size)
+        self._next = k + 1
+        r, n = self._gen.random(2 * self.size).tolist(), self.size
+        s = math.sqrt(self.power / self.sample_time)
+        return [s * math.sqrt(-2.0 * math.log1p(-r[i])) * math.cos(2.0 * math.pi * r[n + i]) for i in range(n)]
 
     def compute_outputs(self, t, x, u):
         return (self.value(max(0, round((t - self.offset) / self.sample_time))),)

@@ -7,9 +7,9 @@ import math
 
 import numpy as np
 
-from ..core import Block, BlockError, Port, as_vector, check_parameter
+from ..core import Block, BlockError, Parameter, Port, as_vector, check_parameter
 
-__all__ = ["Constant", "Step", "Sine", "Clock", "FromArray"]
+__all__ = ["Constant", "Step", "Sine", "Clock", "FromArray", "Ramp", "Pulse", "Chirp"]
 
 
 class Constant(Block):
@@ -102,3 +102,73 @@ class FromArray(Block):
         a, b = self.rows[i], self.rows[i + 1]
         w = (t - tt[i]) / (tt[i + 1] - tt[i])
         return ([p + w * (q - p) for p, q in zip(a, b)],)
+
+
+class Ramp(Block):
+    """``y = initial`` before ``t_start``, ``initial + slope (t - t_start)`` from then on.
+
+    Output ``y`` (``unit``); no inputs, no states."""
+
+    slope = Parameter(1.0, None, doc="rate of rise (output units per second)")
+    t_start = Parameter(0.0, "s", doc="start time")
+    initial = Parameter(0.0, None, doc="output before the start")
+
+    def __init__(self, slope=1.0, t_start=0.0, initial=0.0, unit: str | None = None):
+        self.slope, self.t_start, self.initial = slope, t_start, initial
+        self.set_ports(outputs=[Port("y", 1, unit, "ramp")])
+
+    def law(self, t):
+        return self.initial + self.slope * max(0.0, t - self.t_start)
+
+    def compute_outputs(self, t, x, u):
+        return ([self.law(t)],)
+
+
+class Pulse(Block):
+    """A pulse train: ``y = bias + amplitude`` for the first ``duty`` fraction of every ``period`` from
+    ``delay`` on, ``bias`` otherwise (Simulink's time-based Pulse Generator, duty as a fraction).
+
+    Output ``y`` (``unit``); no inputs, no states."""
+
+    amplitude = Parameter(1.0, None, doc="pulse height")
+    period = Parameter(1.0, "s", low=0.0, low_open=True, doc="period")
+    duty = Parameter(0.5, None, low=0.0, high=1.0, doc="fraction of the period the pulse is high")
+    delay = Parameter(0.0, "s", low=0.0, doc="time of the first rising edge")
+    bias = Parameter(0.0, None, doc="output between pulses")
+
+    def __init__(self, amplitude=1.0, period=1.0, duty=0.5, delay=0.0, bias=0.0, unit: str | None = None):
+        self.amplitude, self.period, self.duty, self.delay, self.bias = amplitude, period, duty, delay, bias
+        self.set_ports(outputs=[Port("y", 1, unit, "pulse train")])
+
+    def law(self, t):
+        if t < self.delay:
+            return self.bias
+        phase = (t - self.delay) / self.period
+        # a hair of tolerance so that t = delay + k period (computed as t0 + k dt) is an edge
+        high = phase - math.floor(phase + 1e-12) < self.duty - 1e-12
+        return self.bias + self.amplitude if high else self.bias
+
+    def compute_outputs(self, t, x, u):
+        return ([self.law(t)],)
+
+
+class Chirp(Block):
+    """A linear frequency sweep (Simulink's Chirp Signal): ``y = amplitude sin(2 pi (f0 t + k t^2 / 2))``,
+    ``k = (f1 - f0) / t1``: the frequency is ``f0`` at ``t = 0`` and ``f1`` (Hz) at ``t = t1`` (and goes
+    on changing after). Output ``y`` (``unit``); no inputs, no states."""
+
+    amplitude = Parameter(1.0, None, doc="amplitude")
+    f0 = Parameter(0.1, "Hz", low=0.0, doc="frequency at t = 0")
+    f1 = Parameter(1.0, "Hz", low=0.0, doc="frequency at t = t1")
+    t1 = Parameter(100.0, "s", low=0.0, low_open=True, doc="time the frequency reaches f1")
+
+    def __init__(self, amplitude=1.0, f0=0.1, f1=1.0, t1=100.0, unit: str | None = None):
+        self.amplitude, self.f0, self.f1, self.t1 = amplitude, f0, f1, t1
+        self.set_ports(outputs=[Port("y", 1, unit, "frequency sweep")])
+
+    def law(self, t):
+        k = (self.f1 - self.f0) / self.t1
+        return self.amplitude * math.sin(2.0 * math.pi * (self.f0 * t + 0.5 * k * t * t))
+
+    def compute_outputs(self, t, x, u):
+        return ([self.law(t)],)
