@@ -6,6 +6,7 @@ from .engine import compile_diagram, simulate
 from .results import Result
 from . import metrics
 from .testing import simulate_block
+from .analysis import linearize, trim
 
 __all__ = ["AlgebraicLoopError", "AlgebraicLoopWarning", "BlockContractError", "Diagram", "DiagramError", "Result",
-           "SimulationError", "compile_diagram", "metrics", "simulate", "simulate_block"]
+           "SimulationError", "compile_diagram", "linearize", "metrics", "simulate", "simulate_block", "trim"]

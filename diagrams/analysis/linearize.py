@@ -1,0 +1,30 @@
+"""``linearize``: a continuous diagram's linear model between its exposed inputs and outputs at a point."""
+
+from __future__ import annotations
+
+from ..graph import Diagram
+from .model import PointModel
+
+__all__ = ["linearize"]
+
+
+def linearize(diagram: Diagram, t: float = 0.0, x=None, u=None):
+    """``control.StateSpace`` of ``dx = A dx + B du``, ``dy = C dx + D du`` at ``(t, x, u)``.
+
+    Inputs are the diagram's exposed inputs (``Diagram.expose_input``), outputs its exposed outputs
+    (``Diagram.expose_output``), states every block's continuous states, named ``block.state[i]``
+    (a vector port's scalars ``name[i]``). ``x``: None (the blocks' initial states), the full state
+    vector, or ``{block: values}`` over the initial states; ``u``: None (zeros), the stacked input
+    vector, or ``{input: values}``. Exact where blocks give their Jacobians (a PlantBlock of a
+    SymbolicPlant, a continuous StateSpace), central finite differences of the other blocks'
+    methods; ``sys.jacobians`` says which, per block (:mod:`diagrams.analysis.model`).
+    """
+    import control
+
+    model = PointModel(diagram, "linearize")
+    xv, uv = model.state_vector(x), model.input_vector(u)
+    A, B, C, D, how = model.jacobian(float(t), xv, uv)
+    sys = control.ss(A, B, C, D, 0, inputs=model.input_names or None, outputs=model.output_names or None,
+                     states=model.state_names or None, name=diagram.name)
+    sys.jacobians = how
+    return sys
