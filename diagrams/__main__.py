@@ -1,5 +1,5 @@
 """Command line: ``python -m diagrams list | show NAME | run NAME --out DIR | reproduce --out DIR | draw NAME --out FILE | bench
-| sweep NAME --out DIR [--grid k=1,2] [--seeds N] | sweep-summary DIR``.
+| sweep NAME --out DIR [--grid k=1,2] [--seeds N] | sweep-summary DIR | blocks [NAME]``.
 
 Exit codes (the same as ``python -m fmus``): 0 done; 2 bad arguments (an unknown scenario, parameter
 or variant, a malformed value, a parameter out of its range, a bad sweep request); 1 a run that failed.
@@ -53,6 +53,9 @@ def main(argv=None) -> int:
     swp.add_argument("--workers", type=int, default=None, metavar="N",
                      help="worker processes of the local cluster (default: one per core)")
     swp.add_argument("--save-results", action="store_true", help="also write each run's result CSVs")
+    blk = sub.add_parser("blocks", help="the block library: every block's ports, parameters and one line; "
+                                        "NAME for one block in full")
+    blk.add_argument("block", nargs="?", default=None, metavar="NAME")
     ssum = sub.add_parser("sweep-summary", help="rebuild a sweep folder's summary from its run files")
     ssum.add_argument("out", metavar="DIR")
     args = ap.parse_args(argv)
@@ -115,6 +118,14 @@ def main(argv=None) -> int:
 
             for path in summarize(args.out):
                 print(f"wrote {path}")
+        elif args.cmd == "blocks":
+            from .catalogue import CatalogueError, format_block, format_list
+
+            try:
+                print(format_list() if args.block is None else format_block(args.block))
+            except CatalogueError as e:
+                print(f"error: {e}", file=sys.stderr)
+                return BAD_ARGUMENTS
         elif args.cmd == "bench":
             from .bench import run as bench
 
