@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["figure", "plot_signals", "draw_robot", "save"]
+__all__ = ["figure", "plot_signals", "draw_robot", "save", "plot_loop"]
 
 
 def figure(rows: int = 1, cols: int = 1, size=(7.0, 4.0), **kw):
@@ -56,3 +56,33 @@ def draw_robot(ax, q, size: float = 0.25, color="C0") -> None:
     R = np.array([[c, -s], [s, c]])
     p = pts @ R.T + [x, y]
     ax.fill(p[:, 0], p[:, 1], color=color, alpha=0.35, lw=0.8, ec=color)
+
+
+def plot_loop(results: dict, setpoint: str, response: str, command: str, path, response_label: str,
+              command_label: str, limits=None, title: str = "", extra: dict | None = None) -> Path:
+    """A control loop as an engineer reads it: the setpoint (dashed) and each variant's response on one
+    axis, the commands below with the saturation ``limits`` (lower, upper) drawn; a legend and units
+    (in the labels, e.g. ``"speed [rad/s]"``). ``extra`` adds ``{label: (time, values)}`` lines on the
+    response axis (a closed form, say)."""
+    fig, axes = figure(2, 1, size=(7.5, 5.6), sharex=True, gridspec_kw={"height_ratios": [3, 2]})
+    top, bottom = axes[0, 0], axes[1, 0]
+    first = next(iter(results.values()))
+    top.plot(first.time, first[setpoint][:, 0], "k--", lw=1.2, label="setpoint")
+    for vname, res in results.items():
+        top.plot(res.time, res[response][:, 0], lw=1.3, label=vname)
+        bottom.plot(res.time, res[command][:, 0], lw=1.0, label=vname)
+    for label, (t, v) in (extra or {}).items():
+        top.plot(t, v, ":", lw=1.5, label=label)
+    if limits is not None:
+        for k, lim in enumerate(limits):
+            if lim is not None:
+                bottom.axhline(lim, color="C3", ls=":", lw=1.2, label="saturation limits" if k == 0 else None)
+    top.set_ylabel(response_label)
+    bottom.set_ylabel(command_label)
+    bottom.set_xlabel("t [s]")
+    for ax in (top, bottom):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="best")
+    if title:
+        top.set_title(title)
+    return save(fig, path)

@@ -10,8 +10,18 @@ from __future__ import annotations
 __all__ = ["INDEX"]
 
 INDEX: dict[str, tuple[str, str]] = {
+    "examples.dc_motor": ("diagrams.scenarios.examples.dc_motor",
+                          "DC-motor speed loop: discrete PID with voltage limits, anti-windup or not (step response)"),
+    "examples.fmu_pid": ("diagrams.scenarios.examples.fmu_pid",
+                         "An exported DC-motor FMU driven by a native discrete PID, beside the native plant"),
+    "examples.pendulum_lqr": ("diagrams.scenarios.examples.pendulum_lqr",
+                              "Inverted pendulum: linearised with diagrams.linearize, LQR from python-control, "
+                              "nonlinear run"),
     "examples.pid_msd": ("diagrams.scenarios.examples",
                          "PID position control of a mass-spring-damper (unit step)"),
+    "examples.thermostat": ("diagrams.scenarios.examples.thermostat",
+                            "Relay thermostat: a relay with hysteresis (a hybrid block) heating a room, "
+                            "switchings as events"),
     "thesis.ch2.comparison": ("diagrams.scenarios.thesis.ch2",
                               "Thesis 2.5.2: ISM / ISMC / FISM / FFOISM follower on a circle under (2.40)-(2.41); "
                               "Table 2.2"),

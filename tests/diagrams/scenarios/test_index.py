@@ -29,4 +29,4 @@ def test_listing_imports_no_scenario_module():
             "m.split('.')[2] in ('examples', 'thesis')), file=sys.stderr)")
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True)
     assert out.stderr.strip() == "[]"
-    assert out.stdout.splitlines()[0].startswith("examples.pid_msd ")
+    assert any(line.startswith("examples.pid_msd ") for line in out.stdout.splitlines())

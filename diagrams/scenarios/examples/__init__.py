@@ -1,4 +1,10 @@
-"""Example scenarios built from the basic blocks (not from the thesis)."""
+"""Example scenarios built from the basic blocks (not from the thesis).
+
+This module registers ``examples.pid_msd``; the control toolbox's worked examples are modules of
+this package, each registering one scenario (listed in :mod:`diagrams.scenarios.index`):
+:mod:`.dc_motor`, :mod:`.thermostat`, :mod:`.pendulum_lqr`, :mod:`.fmu_pid`, on the plants of
+:mod:`.plants`.
+"""
 
 from __future__ import annotations
 
@@ -7,11 +13,11 @@ import numpy as np
 
 from blocks import StateSpace, Step, Sum, TransferFunction
 
-from .. import metrics as m
-from ..graph import Diagram
-from ..plots import plot_signals
-from .parameters import Param
-from .registry import Scenario, register
+from ... import metrics as m
+from ...graph import Diagram
+from ...plots import plot_signals
+from ..parameters import Param
+from ..registry import Scenario, register
 
 __all__ = ["pid_mass_spring_damper"]
 
