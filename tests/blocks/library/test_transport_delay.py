@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from blocks import Gain, Integrator, ParameterError, Sine, Sum, TransportDelay
+from blocks import BlockError, Gain, Integrator, ParameterError, Sine, Sum, TransportDelay
 from diagrams import Diagram, simulate
 
 
@@ -48,6 +48,8 @@ def test_the_memory_stays_bounded():
 
 
 def test_refusals():
+    with pytest.raises(BlockError, match=r"TransportDelay: initial: expected 1 values, got 2"):
+        TransportDelay(1.0, initial=[1.0, 2.0])
     with pytest.raises(ParameterError, match=r"TransportDelay: parameter delay = 0.0 must be > 0.0 s"):
         TransportDelay(0.0)
     with pytest.raises(ParameterError, match=r"TransportDelay: parameter max_step = -1.0 must be > 0.0 s"):

@@ -141,6 +141,14 @@ def test_refusals():
     d.add("zoh", ZeroOrderHold(0.1))
     d.expose_input("u", "zoh.u")
     _refused(d, r"linearize works on continuous diagrams: ZeroOrderHold 'zoh' is sampled \(Ts = 0.1 s\)")
+    class Stepper(Block):
+        cosim, sample_time = True, 0.1
+        inputs, outputs = (Port("u"),), (Port("y"),)
+
+    d = Diagram()
+    d.add("cs", Stepper())
+    d.expose_input("u", "cs.u")
+    _refused(d, r"linearize works on continuous diagrams: Stepper 'cs' is a co-simulation block")
     d = Diagram()
     d.add("td", TransportDelay(0.5))
     d.expose_input("u", "td.u")
