@@ -66,10 +66,12 @@ class PID(Block):
 
     # -- the law ----------------------------------------------------------------------------
     def law(self, r, y, i, w, di_int, dw_int):
-        """``(u, v, e_i)``: the limited and unlimited command and the integrator's input, given the
-        integral ``i`` and filter state ``w``. ``di_int``/``dw_int`` are the discrete integrators'
-        direct terms (0 for forward Euler and the continuous form): each integrator's output is
-        its state plus ``d_int`` times its input."""
+        """``(u, v, e_i, w_out, wd)``: the limited and unlimited command, the integrator's input
+        (``ki e`` plus the anti-windup term), the derivative filter's output and input ``c r - y``,
+        given the integral ``i`` and filter state ``w``. ``di_int``/``dw_int`` are the discrete
+        integrators' direct terms (0 for forward Euler and the continuous form): each integrator's
+        output is its state plus ``d_int`` times its input (the back-calculation term enters the
+        integral's update only, not its direct term)."""
         e = r - y
         ei = self.ki * e
         wd = self.c * r - y

@@ -4,6 +4,7 @@ and their Jacobians by the chain rule over its blocks' own ones.
 ``u`` stacks the diagram's exposed inputs (:meth:`Diagram.expose_input`), ``y`` its exposed outputs
 (:meth:`Diagram.expose_output`), ``x`` the continuous states of its blocks in the order of the flattened
 diagram, named ``block.state[i]``. Each block's Jacobians are exact where the block offers them (a
+method ``jacobians(t, x, u) -> (dfdx, dfdu, dgdx, dgdu)`` over its stacked states and inputs, a
 :class:`~blocks.symbolic.PlantBlock`'s from the sympy Jacobians of its plant, a continuous
 :class:`~blocks.StateSpace`'s matrices) and central finite differences of its own methods otherwise;
 they are joined along the wiring in feedthrough order, so an exact block stays exact.
@@ -36,6 +37,12 @@ def block_jacobians(blk: Block, t: float, x, u: tuple) -> tuple[np.ndarray, ...]
     port), ``f`` its derivatives, ``g`` its outputs stacked; ``how`` is ``"exact"`` or ``"finite differences"``."""
     n = blk.n_states
     uf = np.concatenate([np.asarray(v, dtype=float) for v in u]) if u else np.zeros(0)
+    own = getattr(blk, "jacobians", None)
+    if callable(own):  # a block that gives its own: (dfdx, dfdu, dgdx, dgdu) over its stacked x and u
+        fx, fu, gx, gu = own(t, x, u)
+        ny = sum(p.size for p in blk.outputs)
+        return (np.asarray(fx, dtype=float).reshape(n, n), np.asarray(fu, dtype=float).reshape(n, uf.size),
+                np.asarray(gx, dtype=float).reshape(ny, n), np.asarray(gu, dtype=float).reshape(ny, uf.size), "exact")
     num = getattr(blk, "num", None)
     if num is not None and hasattr(num, "dfdx"):  # a PlantBlock: the plant's exact Jacobians
         xl, ul = list(map(float, x)), list(map(float, uf))

@@ -159,6 +159,8 @@ def test_pid_refuses_bad_parameters(kw, match):
         PID(**kw)
 
 
-def test_reset_refuses_a_command_outside_the_limits():
+def test_reset_refuses_a_command_outside_the_limits_or_not_finite():
     with pytest.raises(BlockError, match=r"PID: reset to u = 2.0 outside the limits \[-1, 1\]"):
         PID(u_min=-1.0, u_max=1.0).reset(u=2.0)
+    with pytest.raises(ParameterError, match=r"PID: parameter r = nan must be finite"):
+        PID().reset(r=float("nan"))

@@ -7,7 +7,7 @@ import control
 import numpy as np
 import pytest
 
-from blocks import (PID, Block, Constant, Function, Gain, Integrator, Port, Saturation, Sum, TransferFunction,
+from blocks import (PID, Block, Constant, Function, Gain, Integrator, Port, Relay, Saturation, Sum, TransferFunction,
                     TransportDelay, ZeroOrderHold)
 from blocks.robots.models import PLANTS
 from blocks.symbolic import PlantBlock
@@ -120,13 +120,37 @@ def test_finite_differences_of_a_plain_block_inside_a_subsystem():
     assert sys.jacobians["sq/f"] == "finite differences" and sys.state_labels == ["int.state[0]"]
 
 
-def test_a_relay_like_hybrid_block_is_taken_in_its_mode_and_a_static_diagram_has_no_states():
+def test_a_block_that_gives_its_own_jacobians_is_linearised_with_them():
+    class Cube(Block):
+        """y = u^3 (its Jacobian deliberately 7, to see that it is the one used)."""
+        inputs, outputs = (Port("u"),), (Port("y"),)
+
+        def compute_outputs(self, t, x, u):
+            return ([u[0][0] ** 3],)
+
+        def jacobians(self, t, x, u):
+            return [], [], [], [[7.0]]
+
+    d = Diagram()
+    d.add("c", Cube())
+    d.expose_input("u", "c.u")
+    d.expose_output("y", "c.y")
+    sys = linearize(d, u=[1.0])
+    assert sys.D[0, 0] == 7.0 and sys.jacobians == {"c": "exact"}
+
+
+def test_a_relay_is_taken_in_its_mode_and_a_static_diagram_has_no_states():
     d = Diagram()
     d.add("k", Gain(3.0))
+    d.add("relay", Relay(initially_on=True, on_value=5.0))
+    d.add("sum", Sum("++"))
+    d.connect("k.y", "sum.u1")
+    d.connect("relay.y", "sum.u2")
+    d.connect("k.y", "relay.u")
     d.expose_input("u", "k.u")
-    d.expose_output("y", "k.y")
-    sys = linearize(d)
-    assert sys.nstates == 0 and sys.D[0, 0] == pytest.approx(3.0)
+    d.expose_output("y", "sum.y")
+    sys = linearize(d, u=[0.7])
+    assert sys.nstates == 0 and sys.D[0, 0] == pytest.approx(3.0, rel=1e-9)  # the relay adds no gain
 
 
 def _refused(d, match, err=DiagramError, **kw):
