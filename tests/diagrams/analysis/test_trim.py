@@ -64,3 +64,21 @@ def test_refusals():
     _refused(r"trim: output target 'angle' has 2 values for size 1", y={"angle": [1.0, 2.0]}, free_inputs=["tau"])
     _refused(r"trim: nothing to solve for \(every state fixed and no free input\)", fix_states=["p"])
     _refused(r"trim needs a Diagram, got int", 3)
+
+
+def test_the_dc_motor_voltage_for_a_speed_against_python_controls_find_operating_point():
+    from diagrams.scenarios.examples.plants import dc_motor
+
+    plant = dc_motor()
+    d = Diagram()
+    d.add("motor", PlantBlock(plant))
+    d.expose_input("V", "motor.V")
+    d.expose_output("speed", "motor.speed")
+    op = trim(d, y={"speed": 1.0}, free_inputs=["V"])
+    assert op.u[0] == pytest.approx((0.1 * 1.0 + 0.01 ** 2) / 0.01, rel=1e-12)  # (b R + K^2) / K
+    num = plant.numeric()
+    sys = control.nlsys(lambda t, x, u, p: np.array(num.derivatives(list(x), list(u))),
+                        lambda t, x, u, p: np.array(num.outputs(list(x), list(u))), states=2, inputs=1, outputs=1)
+    xe, ue = control.find_eqpt(sys, [0.0, 0.0], [0.0], y0=[1.0], iu=[], iy=[0])
+    np.testing.assert_allclose(op.x, xe, rtol=1e-8)
+    np.testing.assert_allclose(op.u, ue, rtol=1e-8)
