@@ -1,7 +1,6 @@
 """PID: step responses against closed forms and python-control, discrete forms against control.c2d,
 anti-windup recovery against a hand-written loop, the bumpless reset, and every refusal."""
 
-import math
 
 import control
 import numpy as np

@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from blocks import Block, BlockError, Parameter, ParameterError, Port, Relay
+from blocks import Block, BlockError, ParameterError, Port, Relay
 from diagrams import Diagram, simulate
 
 TA, K, TAU, LO, HI = 15.0, 10.0, 2.0, 19.0, 21.0

@@ -1,11 +1,10 @@
 """TransportDelay against a shifted sine, in a loop (no algebraic loop), and its refusals."""
 
-import math
 
 import numpy as np
 import pytest
 
-from blocks import BlockError, Gain, Integrator, ParameterError, Sine, Sum, TransportDelay
+from blocks import BlockError, Gain, Integrator, ParameterError, Sine, TransportDelay
 from diagrams import Diagram, simulate
 
 

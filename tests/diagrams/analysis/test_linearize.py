@@ -7,7 +7,7 @@ import control
 import numpy as np
 import pytest
 
-from blocks import (PID, Block, Constant, Function, Gain, Integrator, Port, Relay, Saturation, Sum, TransferFunction,
+from blocks import (PID, Block, Function, Gain, Integrator, Port, Relay, Saturation, Sum, TransferFunction,
                     TransportDelay, ZeroOrderHold)
 from blocks.robots.models import PLANTS
 from blocks.symbolic import PlantBlock
