@@ -1,5 +1,5 @@
 """Command line: ``python -m diagrams list | show NAME | run NAME --out DIR | reproduce --out DIR | draw NAME --out FILE | bench
-| sweep NAME --out DIR [--grid k=1,2] [--seeds N] | sweep-summary DIR
+| sweep NAME --out DIR [--grid k=1,2] [--seeds N] | sweep-summary DIR | blocks [NAME]
 | export-ssp NAME --out F.ssp [--set k=v] | run-ssp F.ssp --out DIR``.
 
 Exit codes (the same as ``python -m fmus``): 0 done; 2 bad arguments (an unknown scenario, parameter
@@ -63,6 +63,9 @@ def main(argv=None) -> int:
                      help="worker processes of the local cluster (default: one per core)")
     swp.add_argument("--save-results", action="store_true", help="also write each run's result CSVs")
     _backend_option(swp)
+    blk = sub.add_parser("blocks", help="the block library: every block's ports, parameters and one line; "
+                                        "NAME for one block in full")
+    blk.add_argument("block", nargs="?", default=None, metavar="NAME")
     ssum = sub.add_parser("sweep-summary", help="rebuild a sweep folder's summary from its run files")
     ssum.add_argument("out", metavar="DIR")
     xsp = sub.add_parser("export-ssp", help="write a scenario's diagram as an SSP archive (FmuBlocks and plants)")
@@ -159,6 +162,14 @@ def main(argv=None) -> int:
             res.to_csv(out / "result.csv")
             print(f"wrote {out / 'result.csv'} ({len(res.time)} points, t = {exp['t0']:g}..{exp['t_end']:g} s, "
                   f"dt = {exp['dt']:g} s)")
+        elif args.cmd == "blocks":
+            from .catalogue import CatalogueError, format_block, format_list
+
+            try:
+                print(format_list() if args.block is None else format_block(args.block))
+            except CatalogueError as e:
+                print(f"error: {e}", file=sys.stderr)
+                return BAD_ARGUMENTS
         elif args.cmd == "bench":
             from .bench import run as bench
 
