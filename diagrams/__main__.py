@@ -1,5 +1,6 @@
 """Command line: ``python -m diagrams list | show NAME | run NAME --out DIR | reproduce --out DIR | draw NAME --out FILE | bench
-| sweep NAME --out DIR [--grid k=1,2] [--seeds N] | sweep-summary DIR``.
+| sweep NAME --out DIR [--grid k=1,2] [--seeds N] | sweep-summary DIR
+| readings NAME --out DIR [--grid-size small|full] [--workers N]``.
 
 Exit codes (the same as ``python -m fmus``): 0 done; 2 bad arguments (an unknown scenario, parameter
 or variant, a malformed value, a parameter out of its range, a bad sweep request); 1 a run that failed.
@@ -35,6 +36,9 @@ def main(argv=None) -> int:
     rep = sub.add_parser("reproduce", help="run every thesis scenario and write DIR/REPORT.md")
     rep.add_argument("--out", required=True, help="output folder")
     rep.add_argument("--only", action="append", default=None, metavar="NAME", help="run only these scenarios")
+    rep.add_argument("--readings", default=None, metavar="DIR",
+                     help="folder of readings sweeps (python -m diagrams readings NAME --out DIR/NAME) for the "
+                          "report's 'How the readings were chosen'")
     drw = sub.add_parser("draw", help="write a scenario's wiring as DOT (SVG/PNG with Graphviz)")
     drw.add_argument("name")
     drw.add_argument("--out", required=True, help="FILE.dot, FILE.svg, FILE.png or FILE.pdf")
@@ -55,10 +59,20 @@ def main(argv=None) -> int:
     swp.add_argument("--save-results", action="store_true", help="also write each run's result CSVs")
     ssum = sub.add_parser("sweep-summary", help="rebuild a sweep folder's summary from its run files")
     ssum.add_argument("out", metavar="DIR")
+    rdg = sub.add_parser("readings", help="sweep a thesis table's open readings; score rankings and distance")
+    rdg.add_argument("name", help="the table's scenario (thesis.ch2.comparison, thesis.ch4.comparison)")
+    rdg.add_argument("--out", required=True, help="output folder (a second call resumes the sweep in it)")
+    rdg.add_argument("--grid-size", default="full", metavar="small|full",
+                     help="full: every combination; small: the previous defaults and the chosen reading")
+    rdg.add_argument("--workers", type=int, default=None, metavar="N",
+                     help="worker processes of the local cluster (default: one per core)")
+    rdg.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                     help="fixed override of a scenario parameter (repeatable)")
     args = ap.parse_args(argv)
 
     from blocks import ParameterError
     from . import scenarios
+    from .scenarios.readings import ReadingsError
     from .scenarios.sweep import SweepError
 
     try:
@@ -76,7 +90,7 @@ def main(argv=None) -> int:
         elif args.cmd == "reproduce":
             from .scenarios.report import reproduce
 
-            print(f"wrote {reproduce(args.out, args.only)}")
+            print(f"wrote {reproduce(args.out, args.only, readings_dir=args.readings)}")
         elif args.cmd == "draw":
             from .draw import check_target, draw
 
@@ -115,11 +129,29 @@ def main(argv=None) -> int:
 
             for path in summarize(args.out):
                 print(f"wrote {path}")
+        elif args.cmd == "readings":
+            from .scenarios.readings import readings
+
+            try:
+                out = readings(args.name, args.out, args.grid_size, scenarios.parse_overrides(args.set),
+                               workers=args.workers, progress=True)
+            except KeyboardInterrupt:
+                print(f"interrupted; run the same command again to resume the readings in {args.out}",
+                      file=sys.stderr)
+                return 130
+            choice = out["choice"]["label"] if out["choice"] else "none (no sound combination scored)"
+            print(f"{args.name}: {len(out['executed'])} runs executed, {len(out['skipped'])} already done, "
+                  f"{len(out['failed'])} failed, {out['seconds']:.1f} s; chosen by the rule: {choice}; "
+                  f"summary in {out['files'][1]}")
+            if out["lost"] or out["failed"]:
+                print(f"error: {len(out['lost'])} runs lost, {len(out['failed'])} failed; see {out['files'][1]}",
+                      file=sys.stderr)
+                return RUN_FAILED
         elif args.cmd == "bench":
             from .bench import run as bench
 
             bench()
-    except (scenarios.ScenarioError, SweepError, ParameterError) as e:
+    except (scenarios.ScenarioError, SweepError, ReadingsError, ParameterError) as e:
         print(f"error: {e}", file=sys.stderr)
         return BAD_ARGUMENTS
     except (ValueError, RuntimeError, OSError) as e:

@@ -1,18 +1,27 @@
 """``python -m diagrams reproduce``: run every thesis scenario and write ``REPORT.md``.
 
 For each scenario: its tables (every index of every variant) beside the
-thesis' own values, its figures, and the readings of the text it uses.
+thesis' own values, its figures, and the readings of the text it uses. A scenario
+whose table has declared open readings (:mod:`.readings`) gets "How the readings were
+chosen": with ``readings_dir`` (``--readings DIR``, the folder of
+``python -m diagrams readings NAME --out DIR/NAME``, or that table's folder itself) the
+sweep's summary table and figure, the chosen reading, and the thesis' ranking claims no
+sound reading reproduces with the closest figures; without it, the chosen and the previous
+readings and the command that produces the evidence. No summary is committed: it is a
+result of the blocks' code, which changes, and a stale one would be evidence of nothing.
 """
 
 from __future__ import annotations
 
 import json
+import shutil
 import time
 from pathlib import Path
 
+from . import readings as rd
 from . import registry
 
-__all__ = ["reproduce", "table_markdown"]
+__all__ = ["reproduce", "table_markdown", "readings_section"]
 
 
 def _fmt(v) -> str:
@@ -43,8 +52,82 @@ def table_markdown(metrics: dict) -> str:
     return "\n".join(out) + "\n"
 
 
-def reproduce(out_dir, names=None, progress: bool = True) -> Path:
-    """Run the thesis scenarios (all by default) into ``out_dir``; return the report's path."""
+def _readings_folder(readings_dir, name: str) -> Path | None:
+    if readings_dir is None:
+        return None
+    base = Path(readings_dir)
+    for folder in (base / name, base):
+        path = folder / "readings.json"
+        if path.exists() and json.loads(path.read_text()).get("table") == name:
+            return folder
+    return None
+
+
+def _value(v) -> str:
+    return f"{v:g}" if isinstance(v, float) else str(v)
+
+
+def readings_section(name: str, readings_dir=None, out_dir=None) -> list[str]:
+    """REPORT.md's "How the readings were chosen" for scenario ``name`` (lines; empty if it declares none).
+
+    ``readings_dir``: where to look for its readings sweep (see the module docstring); the
+    figure is copied to ``out_dir/name/readings.png`` so that the report's link holds.
+    """
+    if name not in rd.TABLES:
+        return []
+    t = rd.TABLES[name]
+    lines = ["### How the readings were chosen", "",
+             "Rule (README, \"How the readings were chosen\"): a reading must be consistent with the text and "
+             "the physics; among those, the one holding the most of the thesis' ranking claims, then the "
+             "closest to its figures (mean |ln(ours / thesis)|), is the default.", ""]
+    chosen = ", ".join(f"{k} = {_value(v)}" for k, v in t.chosen.items())
+    previous = ", ".join(f"{k} = {_value(v)}" for k, v in t.previous.items())
+    lines += [f"Chosen reading (the scenario's defaults): {chosen}. Previous defaults: {previous} "
+              f"(`diagrams.scenarios.readings.previous_overrides({name!r})`).", ""]
+    lines += ["Swept readings:", ""] + [
+        f"- **{r.name}** {', '.join(map(_value, r.values))}: {r.reason}"
+        + "".join(f" *Unsound: {_value(v)}*, {why}." for v, why in r.unsound.items()) for r in t.readings]
+    lines += [f"- not swept, **{k}**: {v}" for k, v in t.fixed.items()] + [""]
+    folder = _readings_folder(readings_dir, name)
+    if folder is None:
+        lines += ["The sweep that supports the choice is not part of this report; it is produced by "
+                  f"`python -m diagrams readings {name} --out DIR/{name}` and included by "
+                  "`python -m diagrams reproduce --out OUT --readings DIR`.", ""]
+        return lines
+    info = json.loads((folder / "readings.json").read_text())
+    lines += [rd.summary_markdown(info, heading="####")]
+    if out_dir is not None and (folder / "readings.png").exists():
+        dest = Path(out_dir) / name / "readings.png"
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        if dest.resolve() != (folder / "readings.png").resolve():
+            shutil.copyfile(folder / "readings.png", dest)
+        lines += [f"![readings]({name}/readings.png)", ""]
+    declared = rd._label(t.chosen)
+    if info["choice"] is None:
+        lines += ["No sound combination was scored: the rule chooses nothing.", ""]
+    elif info["choice"] != declared:
+        lines += [f"**The rule chooses {info['choice']}, but the defaults are {declared}**: the defaults "
+                  "were chosen on another sweep (another code or grid).", ""]
+    else:
+        lines += [f"The rule chooses {declared}: the defaults.", ""]
+    missed = rd.unreproduced(info)
+    if missed:
+        lines += ["Claims of the thesis that no sound reading reproduces (closest sound combination, "
+                  "ours against the thesis'):", ""]
+        lines += [f"- {m['column']}: {m['claim']}: closest at {m['closest']}: {_fmt(m['ours'][0])} vs "
+                  f"{_fmt(m['ours'][1])} (thesis {_fmt(m['thesis'][0])} vs {_fmt(m['thesis'][1])})" for m in missed]
+        lines += [""]
+    elif info["choice"] is not None:
+        lines += ["Every ranking claim of the thesis holds under some sound reading.", ""]
+    return lines
+
+
+def reproduce(out_dir, names=None, progress: bool = True, readings_dir=None) -> Path:
+    """Run the thesis scenarios (all by default) into ``out_dir``; return the report's path.
+
+    ``readings_dir``: a folder of readings sweeps for the "How the readings were chosen" sections."""
+    if readings_dir is not None and not Path(readings_dir).is_dir():
+        raise rd.ReadingsError(f"--readings {readings_dir}: no such folder")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     todo = names or [n for n in registry.names() if n.startswith("thesis.")]
@@ -67,6 +150,7 @@ def reproduce(out_dir, names=None, progress: bool = True) -> Path:
         sections += [f"![{Path(p).stem}]({Path(p).relative_to(out)})" for p in figs] + [""]
         if sc.readings:
             sections += ["Readings of the text:", ""] + [f"- **{k}**: {v}" for k, v in sc.readings.items()] + [""]
+        sections += readings_section(name, readings_dir, out)
         if bar:
             bar.update(1)
     if bar:
