@@ -109,13 +109,11 @@ _CH2 = TableReadings(
                 "the follower's initial velocities are not given: at rest, or moving with the "
                 "leader's v = 1 m/s, w = 1 rad/s",
                 lambda v, p: {"follower_U0": [0.0, 0.0] if v == "rest" else [p["leader_v"], p["leader_w"]]}),
-        Reading("t_end", (10.0, 20.0), 20.0,
-                "the run length is not given; the indices (2.43) integrate to it; the errors settle "
-                "within a few seconds but theta_e has a slow tail (lambda = 0.05)",
-                lambda v, p: {"t_end": v}),
     ),
-    chosen={"fuzzy_peak": 1.0, "fuzzy_s_max": 0.1, "follower_U0": "rest", "t_end": 20.0},
-    fixed={"K": "diag(10, 2) = diag(k1, k2), 'for both control laws' as printed beside (2.15) and (2.31)",
+    chosen={"fuzzy_peak": 1.0, "fuzzy_s_max": 0.1, "follower_U0": "rest"},
+    fixed={"t_end": "20 s (not given): x_e and y_e settle within a few seconds, so the run length only "
+                    "weighs theta_e's slow tail (lambda = 0.05); not swept, for the sweep's cost",
+           "K": "diag(10, 2) = diag(k1, k2), 'for both control laws' as printed beside (2.15) and (2.31)",
            "boundary_layer": "1: ISMC is printed k tanh(S_j(t))",
            "disturbance": "tau_d through B_bar as the model (2.4) has it; (2.30) is its acceleration form",
            "lam, alpha, k1..k3, d": "printed (lambda = 0.05, alpha = 0.2)"},
