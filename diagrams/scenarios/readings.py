@@ -105,13 +105,12 @@ _CH2 = TableReadings(
                 "the input sets' range (Figure 2.3 has no numbers in the text): from a tenth of to "
                 "about |S(0)| = |e_c(0)| of this run (about 1)",
                 lambda v, p: {"fuzzy_s_max": [v, v]}),
-        Reading("follower_U0", ("rest", "leader"), "rest",
-                "the follower's initial velocities are not given: at rest, or moving with the "
-                "leader's v = 1 m/s, w = 1 rad/s",
-                lambda v, p: {"follower_U0": [0.0, 0.0] if v == "rest" else [p["leader_v"], p["leader_w"]]}),
     ),
-    chosen={"fuzzy_peak": 1.0, "fuzzy_s_max": 0.1, "follower_U0": "rest"},
-    fixed={"t_end": "20 s (not given): x_e and y_e settle within a few seconds, so the run length only "
+    chosen={"fuzzy_peak": 1.0, "fuzzy_s_max": 0.1},
+    fixed={"follower_U0": "at rest (not given); a first pass with the follower moving at the leader's "
+                          "v = w = 1 gave the same claims (22 of 36) at the previous defaults and distance "
+                          "1.099 against 1.107: not swept, for the sweep's cost",
+           "t_end": "20 s (not given): x_e and y_e settle within a few seconds, so the run length only "
                     "weighs theta_e's slow tail (lambda = 0.05); not swept, for the sweep's cost",
            "K": "diag(10, 2) = diag(k1, k2), 'for both control laws' as printed beside (2.15) and (2.31)",
            "boundary_layer": "1: ISMC is printed k tanh(S_j(t))",
@@ -432,6 +431,7 @@ def _figure(t: TableReadings, rows: list[dict], choice, path: Path) -> None:
         for i in (0, 1):
             axes[i, j].set_xticks(range(len(r.values)), [f"{v:g}" if isinstance(v, float) else str(v)
                                                          for v in r.values])
+            axes[i, j].set_xlim(-0.5, len(r.values) - 0.5)
             axes[i, j].grid(alpha=0.3)
             axes[i, j].tick_params(labelsize=7)
         axes[1, j].set_xlabel(r.name, fontsize=8)

@@ -79,8 +79,7 @@ def test_grids_previous_and_chosen_readings_and_the_scenario_defaults():
 
 
 def test_previous_overrides_give_the_previous_scenario_values():
-    assert rd.previous_overrides("thesis.ch2.comparison") == {"fuzzy_peak": [10.0, 2.0], "fuzzy_s_max": [0.1, 0.1],
-                                                              "follower_U0": [0.0, 0.0], "t_end": 20.0}
+    assert rd.previous_overrides("thesis.ch2.comparison") == {"fuzzy_peak": [10.0, 2.0], "fuzzy_s_max": [0.1, 0.1]}
     assert rd.previous_overrides("thesis.ch4.comparison") == {"Ts": 0.05, "equivalent": "hold", "dpsm_limits": True,
                                                               "dsm_limits": False, "t_end": 50.0}
 
@@ -90,7 +89,7 @@ def test_previous_overrides_give_the_previous_scenario_values():
                              "thesis.ch2.comparison, thesis.ch4.comparison"),
     (["nope"], "no declared readings for 'nope'"),
     (["thesis.ch2.comparison", "--grid-size", "medium"], "grid size 'medium' must be one of small, full"),
-    (["thesis.ch2.comparison", "--set", "t_end=5.0"], "t_end is swept by the readings of 'thesis.ch2.comparison'"),
+    (["thesis.ch4.comparison", "--set", "t_end=5.0"], "t_end is swept by the readings of 'thesis.ch4.comparison'"),
     (["thesis.ch2.comparison", "--set", "K=[-1.0, 2.0]"], "parameter K = [-1.0, 2.0] must be a list of 2 finite"),
     (["thesis.ch4.comparison", "--workers", "0"], "--workers 0 must be a positive integer"),
 ])
@@ -127,7 +126,8 @@ def test_cli_readings_small_grid_end_to_end_resumes_and_feeds_the_report(tmp_pat
                    for v in get(name).thesis}
         s = rd.score(name, figures)
         assert (r["claims_held"], r["log_distance"]) == (s["claims_held"], s["log_distance"])
-        assert r["sound"] == (not rd.is_sound(rd.table(name), r["values"]))
+        values = {x.name: r[x.name] for x in rd.table(name).readings}
+        assert r["sound"] == (not rd.is_sound(rd.table(name), values))
     with open(folder / "readings.csv") as f:
         table = list(csv.DictReader(f))
     assert len(table) == n and set(table[0]) >= {"Ts", "limits", "claims_held", "log_distance", "held.ISE"}
