@@ -301,12 +301,21 @@ def _records(folder: Path) -> tuple[TableReadings, dict, list[dict]]:
     return t, man, recs
 
 
+#: Distances within this of the smallest count as a tie (5 % on the figures on average): a change
+#: of default must buy a visible step towards the thesis' figures.
+TIE = 0.05
+
+
 def choose(rows: list[dict]) -> dict | None:
-    """The rule: among the sound rows, most claims held, then the smallest distance, then the previous default."""
+    """The rule: among the sound rows, most claims held, then the smallest distance (within
+    :data:`TIE` the previous default is kept)."""
     ok = [r for r in rows if r["sound"] and r.get("claims_held") is not None]
     if not ok:
         return None
-    return min(ok, key=lambda r: (-r["claims_held"], r["log_distance"], not r["previous"]))
+    most = max(r["claims_held"] for r in ok)
+    ok = [r for r in ok if r["claims_held"] == most]
+    near = min(r["log_distance"] for r in ok) + TIE
+    return min(ok, key=lambda r: (not (r["previous"] and r["log_distance"] <= near), r["log_distance"]))
 
 
 def summarize_readings(out_dir, seconds: float | None = None) -> tuple[list[Path], dict | None]:

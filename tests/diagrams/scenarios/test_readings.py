@@ -60,8 +60,10 @@ def test_the_rule_sound_first_then_claims_then_distance_then_previous():
     rows = [row("unsound", False, 36, 0.0), row("few", True, 10, 0.1), row("far", True, 20, 2.0),
             row("near", True, 20, 1.0), row("not run", True, None, None)]
     assert rd.choose(rows)["label"] == "near"
-    rows.append(row("previous", True, 20, 1.0, prev=True))
+    rows.append(row("previous", True, 20, 1.0 + rd.TIE, prev=True))  # within the margin: kept
     assert rd.choose(rows)["label"] == "previous"
+    rows[-1]["log_distance"] = 1.0 + 1.01 * rd.TIE  # beyond it: the closer one
+    assert rd.choose(rows)["label"] == "near"
     assert rd.choose([row("unsound", False, 36, 0.0)]) is None
 
 
