@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from diagrams.scenarios import get, run_scenario
+from diagrams.scenarios.readings import previous_overrides
 
 COLS = [(i, c) for i in ("IAE", "ITAE") for c in ("x_e", "y_e", "theta_e")]
 
@@ -59,12 +60,20 @@ def test_ism_chatters_most(comparison):
     assert all(tv["ISM"] > 2.0 * tv[v] for v in ("ISMC", "FISM", "FFOISM")), tv
 
 
-def test_table_2_2_ranking_where_it_holds(comparison):
-    """Pinned: FFOISM best against ISMC and FISM in every column, and against ISM in theta_e
-    (IAE and ITAE). Not pinned (does not hold with the documented parameters): FFOISM vs ISM
-    on x_e and y_e (ISM's discontinuous switching rejects the disturbance better than the
-    saturated fuzzy gain, at ~3x the torque total variation), FISM vs ISMC on theta_e IAE."""
-    met = comparison[0]["metrics"]["variants"]
+@pytest.fixture(scope="module")
+def previous():
+    """The comparison under the previous defaults (fuzzy peak = K, s_max = 0.1): the parameter set
+    ``readings.previous_overrides``."""
+    return run_scenario("thesis.ch2.comparison", previous_overrides("thesis.ch2.comparison"), figures=False)
+
+
+def test_table_2_2_ranking_under_the_previous_readings(previous):
+    """Pinned (previous defaults): FFOISM best against ISMC and FISM in every column, and against ISM in
+    theta_e (IAE and ITAE). Not holding: FFOISM vs ISM on x_e and y_e (with c_B = K the fuzzy gain
+    never exceeds ISM's constant K, and ISM's discontinuous switching rejects the disturbance
+    better, at ~3x the torque total variation), FISM vs ISMC on theta_e IAE."""
+    met = previous["metrics"]["variants"]
+    assert previous["params"]["fuzzy_peak"] == [10.0, 2.0]
     for i, c in COLS:
         assert met["FFOISM"][i][c] < met["ISMC"][i][c], (i, c)
         assert met["FFOISM"][i][c] < met["FISM"][i][c] * 1.0001, (i, c)
