@@ -140,7 +140,7 @@ _CH4 = TableReadings(
                 "MSE/ISE ratio implies (MSE = ISE/T)",
                 lambda v, p: {"t_end": v}),
     ),
-    chosen={"Ts": 0.05, "equivalent": "hold", "limits": "dpsm", "t_end": 50.0},
+    chosen={"Ts": 0.1, "equivalent": "hold", "limits": "dpsm", "t_end": 50.0},
     fixed={"circle speed": "(4.29)'s 2 pi/50 rad/s: the text's v = w = 1 needs 1.9 m/s of a follower "
                            "limited to 0.4 m/s (physics)",
            "discretisation": "Euler (4.13) as printed",
@@ -307,15 +307,16 @@ TIE = 0.05
 
 
 def choose(rows: list[dict]) -> dict | None:
-    """The rule: among the sound rows, most claims held, then the smallest distance (within
-    :data:`TIE` the previous default is kept)."""
+    """The rule: among the sound rows, most claims held, then the smallest distance; among those
+    within :data:`TIE` of it, the one changing the fewest previous defaults (``changed``), then the closest."""
     ok = [r for r in rows if r["sound"] and r.get("claims_held") is not None]
     if not ok:
         return None
     most = max(r["claims_held"] for r in ok)
     ok = [r for r in ok if r["claims_held"] == most]
     near = min(r["log_distance"] for r in ok) + TIE
-    return min(ok, key=lambda r: (not (r["previous"] and r["log_distance"] <= near), r["log_distance"]))
+    return min((r for r in ok if r["log_distance"] <= near),
+               key=lambda r: (r.get("changed", 0 if r["previous"] else 1), r["log_distance"]))
 
 
 def summarize_readings(out_dir, seconds: float | None = None) -> tuple[list[Path], dict | None]:
@@ -330,6 +331,7 @@ def summarize_readings(out_dir, seconds: float | None = None) -> tuple[list[Path
         why = is_sound(t, rc["values"])
         row = {"label": rc["label"], **rc["values"], "sound": not why, "unsound_because": "; ".join(why),
                "previous": rc["values"] == t.previous, "declared_choice": rc["values"] == t.chosen,
+               "changed": sum(rc["values"][k] != v for k, v in t.previous.items()),
                "seconds": rec.get("seconds"), "error": rec.get("error"),
                "claims_held": m.get("score.claims_held"), "claims": m.get("score.claims"),
                "best_held": m.get("score.best_held"), "columns": m.get("score.columns"),

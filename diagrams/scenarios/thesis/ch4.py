@@ -56,6 +56,10 @@ TABLE_4_1 = {
 
 _GAINS = {k: THESIS_GAINS[k] for k in ("C", "q_s", "eps", "Np", "Nc", "Q", "R")}
 
+#: 4.4.2's sample time: Table 4.1's readings sweep chose 0.1 s (1 - q_s Ts = 0.4 > 0); the
+#: previous default, DEFAULT_TS = 0.05 s, is ``--set Ts=0.05``. 4.4.1 (no table) keeps DEFAULT_TS.
+COMPARISON_TS = 0.1
+
 _COMMON = dict(
     Ts=Param(DEFAULT_TS, "s", 0.0, low_open=True, doc="controller sample time (not in the thesis)"),
     dt=Param(1e-3, "s", 0.0, low_open=True, doc="master step of the continuous plant (must divide Ts)"),
@@ -279,7 +283,10 @@ register(Scenario(
     name="thesis.ch4.comparison",
     description="4.4.2: DSM vs DPSM formation on the circle (4.29), Table 4.1",
     defaults=dict(
-        **_COMMON,
+        _COMMON,
+        # chosen by the readings sweep of Table 4.1 (diagrams/scenarios/readings.py); was DEFAULT_TS = 0.05
+        Ts=Param(COMPARISON_TS, "s", 0.0, low_open=True,
+                 doc="controller sample time (not in the thesis; chosen by Table 4.1's readings sweep)"),
         t_end=50.0,             # one lap of (4.29) at 2 pi/50 rad/s
         radius=1.0, center=(-1.0, 0.0), phase=0.0,
         circle_omega=2 * math.pi / 50,   # (4.29); the text's "v = w = 1" would be 1.0
@@ -299,6 +306,9 @@ register(Scenario(
                         "above the 0.4 m/s of (4.27); circle_omega = 2 pi/50 is used.",
         "initial leader pose": "q_l(0) = [0, 0, pi/2] is the start of (4.29): consistent.",
         "limits": "DPSM with (4.27) (daqp box QP, commands never outside); DSM unlimited.",
+        "Ts": f"not given; {COMPARISON_TS} s, chosen by Table 4.1's readings sweep (0.02, 0.05, 0.1 s: "
+              "no sound reading reproduces DPSM < DSM; 0.1 s is the closest to the figures); "
+              f"the previous {DEFAULT_TS} s is --set Ts={DEFAULT_TS}.",
         "t_end": "one lap, 50 s. Table 4.1's MSE/ISE ratio implies T of about 7.7 s; with "
                  "t_end = 50 the MSE column is not comparable (ISE, ITSE, IAE, ITAE are, since "
                  "E_f has decayed long before).",

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from diagrams.scenarios import get, names, run_scenario
+from diagrams.scenarios.readings import previous_overrides
 from diagrams.scenarios.thesis.ch4 import INDEX_NAMES, TABLE_4_1
 
 T_CMP, T_EIGHT = 20.0, 30.0
@@ -37,6 +38,7 @@ def test_registered():
     sc = get("thesis.ch4.comparison")
     assert sc.thesis == TABLE_4_1 and sc.readings
     assert sc.defaults["circle_omega"] == pytest.approx(2 * math.pi / 50)
+    assert sc.defaults["Ts"] == 0.1 and get("thesis.ch4.figure_eight").defaults["Ts"] == 0.05
 
 
 def test_comparison_converges_and_chatter(comparison):
@@ -69,6 +71,17 @@ def test_table_4_1_ranking_under_our_reading(comparison, comparison_unlimited):
     for n in INDEX_NAMES:
         assert v["DSM"][n]["E_f"] < v["DPSM"][n]["E_f"], n      # thesis' ranking reversed
         assert u["DPSM"][n]["E_f"] == pytest.approx(u["DSM"][n]["E_f"], rel=0.03), n  # README: within 3 % (ITSE 2.7 %)
+
+
+def test_table_4_1_ranking_under_the_previous_readings():
+    """The previous defaults (Ts = 0.05 s, the parameter set ``readings.previous_overrides``): the same
+    reversal, DSM better in every index."""
+    prev = previous_overrides("thesis.ch4.comparison")
+    assert prev["Ts"] == 0.05 != get("thesis.ch4.comparison").defaults["Ts"]
+    v = run_scenario("thesis.ch4.comparison", {**prev, "t_end": T_CMP}, figures=False)["metrics"]["variants"]
+    _table(f"ours, t_end = {T_CMP} s, previous readings (Ts = 0.05 s)", v)
+    for n in INDEX_NAMES:
+        assert v["DSM"][n]["E_f"] < v["DPSM"][n]["E_f"], n
 
 
 def test_figure_eight_converges_within_limits(tmp_path):

@@ -64,6 +64,10 @@ def test_the_rule_sound_first_then_claims_then_distance_then_previous():
     assert rd.choose(rows)["label"] == "previous"
     rows[-1]["log_distance"] = 1.0 + 1.01 * rd.TIE  # beyond it: the closer one
     assert rd.choose(rows)["label"] == "near"
+    rows.append(dict(row("two changes", True, 20, 1.0 - rd.TIE / 2), changed=2))
+    assert rd.choose(rows)["label"] == "near"  # within the margin: the fewest changes ("near": 1)
+    rows[-1]["log_distance"] = 1.0 - 1.01 * rd.TIE
+    assert rd.choose(rows)["label"] == "two changes"
     assert rd.choose([row("unsound", False, 36, 0.0)]) is None
 
 
