@@ -106,7 +106,7 @@ _CH2 = TableReadings(
                 "about |S(0)| = |e_c(0)| of this run (about 1)",
                 lambda v, p: {"fuzzy_s_max": [v, v]}),
     ),
-    chosen={"fuzzy_peak": 1.0, "fuzzy_s_max": 0.1},
+    chosen={"fuzzy_peak": 2.0, "fuzzy_s_max": 0.1},
     fixed={"follower_U0": "at rest (not given); a first pass with the follower moving at the leader's "
                           "v = w = 1 gave the same claims (22 of 36) at the previous defaults and distance "
                           "1.099 against 1.107: not swept, for the sweep's cost",

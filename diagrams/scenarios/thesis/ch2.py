@@ -29,7 +29,10 @@ Readings (all are entries of ``defaults``; see also ``READINGS``):
 * The switching gain K = diag(k1, k2) = diag(10, 2) reuses the kinematic
   gains, as printed ("for both control laws").  ISMC's tanh has boundary
   layer 1 (k tanh(S) as printed).  The fuzzy ranges (s_max) and peak gains
-  are not given: parameters ``fuzzy_s_max`` (0.1) and ``fuzzy_peak`` (= K).
+  are not given: parameters ``fuzzy_s_max`` (0.1) and ``fuzzy_peak`` (= 2 K,
+  chosen by Table 2.2's readings sweep, ``diagrams/scenarios/readings.py``;
+  the previous default, = K, is ``--set fuzzy_peak=[10.0,2.0]``).  The
+  triangle (2.5.1) uses the same fuzzy scheduler.
 * The followers start at rest (U0 = [0, 0]; not given); theta_j^d(0) = theta_j(0).
 * tau_d enters through B_bar (the plant's default); ``disturbance="acceleration"``
   adds it to dU/dt as (2.29)-(2.30) write it.
@@ -82,7 +85,8 @@ READINGS = {
     "K": "switching gain K = diag(k1, k2) = diag(10, 2) reuses the kinematic gains as printed",
     "ISMC": "k tanh(S / phi) with boundary layer phi = 1 (k tanh(S) as printed)",
     "fuzzy": "Table 2.1 with evenly spaced triangles on [-s_max, s_max], output peaks (0,1/3,2/3,1) x fuzzy_peak "
-             "(= fuzzy_peak sat(|S|/s_max)); chosen s_max = 0.1, fuzzy_peak = K (not given in the text)",
+             "(= fuzzy_peak sat(|S|/s_max)); s_max = 0.1, fuzzy_peak = 2 K (not given in the text; chosen by "
+             "Table 2.2's readings sweep among 1, 2, 3 K and s_max 0.1, 0.5, 1; previously fuzzy_peak = K)",
     "fractional": "D^-0.2 by the SOE kernel as continuous states, modes faster than 1000 1/s quasi-static",
     "follower_U0": "followers start at rest, U0 = [0, 0] (not given)",
     "tau_d": "enters through B_bar as in (2.3)-(2.4) (plant default 'torque')",
@@ -103,7 +107,8 @@ _COMMON = dict(k1=Param(10.0, "1/s", 0.0, doc="backstepping gain k1 (2.13)"),
                K=Param([10.0, 2.0], None, 0.0, doc="switching gains K (2.27)"),
                boundary_layer=Param([1.0, 1.0], None, 0.0, low_open=True, doc="ISMC boundary layer phi"),
                fuzzy_s_max=Param([0.1, 0.1], None, 0.0, low_open=True, doc="fuzzy input range s_max (Table 2.1)"),
-               fuzzy_peak=Param([10.0, 2.0], None, 0.0, doc="fuzzy output peak gain (Table 2.1)"),
+               fuzzy_peak=Param([20.0, 4.0], None, 0.0,
+                                doc="fuzzy output peak gain c_B (Table 2.1; 2 K, chosen by the readings sweep; was K)"),
                follower_U0=Param([0.0, 0.0], "[m/s, rad/s]", doc="followers' initial velocities"),
                disturbance=Param("torque", choices=("torque", "acceleration"), doc="how tau_d enters (2.4) or (2.30)"),
                tau_d_amplitude=Param(0.1, "N.m", 0.0, doc="disturbance amplitude (2.40)"),

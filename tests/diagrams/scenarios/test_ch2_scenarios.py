@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from diagrams.scenarios import get, run_scenario
-from diagrams.scenarios.readings import previous_overrides
+from diagrams.scenarios.readings import previous_overrides, score
 
 COLS = [(i, c) for i in ("IAE", "ITAE") for c in ("x_e", "y_e", "theta_e")]
 
@@ -58,6 +58,23 @@ def test_ism_chatters_most(comparison):
     run, _ = comparison
     tv = {v: sum(m["TV_tau"]) for v, m in run["metrics"]["variants"].items()}
     assert all(tv["ISM"] > 2.0 * tv[v] for v in ("ISMC", "FISM", "FFOISM")), tv
+
+
+def test_table_2_2_ranking_under_the_chosen_readings(comparison):
+    """Pinned (defaults: fuzzy peak = 2 K, s_max = 0.1; 28 of the thesis' 36 ordered pairs): FFOISM <
+    FISM < ISMC in every column; FFOISM and FISM below ISM on y_e and theta_e (IAE, ITAE). Not
+    holding (no sound reading of the sweep gives them): any variant below ISM on x_e, and ISMC
+    below ISM on y_e: the constant-gain sgn law keeps the smallest x_e."""
+    met = comparison[0]["metrics"]["variants"]
+    assert comparison[0]["params"]["fuzzy_peak"] == [20.0, 4.0]
+    for i, c in COLS:
+        assert met["FFOISM"][i][c] < met["FISM"][i][c] < met["ISMC"][i][c], (i, c)
+    for i in ("IAE", "ITAE"):
+        for c in ("y_e", "theta_e"):
+            assert met["FFOISM"][i][c] < met["FISM"][i][c] < met["ISM"][i][c], (i, c)
+        assert met["ISM"][i]["x_e"] < met["FFOISM"][i]["x_e"], i  # the thesis' claim that does not hold
+        assert met["ISM"][i]["y_e"] < met["ISMC"][i]["y_e"], i
+    assert score("thesis.ch2.comparison", met)["claims_held"] == 28
 
 
 @pytest.fixture(scope="module")
