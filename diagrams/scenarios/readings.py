@@ -19,10 +19,14 @@ each combination one run of the scenario, and scores each run (:func:`score`):
 
 The rule (README, "How the readings were chosen"): sound first (every value consistent with
 the text and the physics), then the most ranking claims held, then the smallest distance,
-ties kept at the previous default. :func:`choose` applies it; ``summary.csv``/``.md`` and
-``readings.png`` (ranking agreement and distance over the swept values) are written beside
-the sweep's own files, and ``readings.json`` (the scored combinations and the choice), which
-``python -m diagrams reproduce --readings DIR`` puts into REPORT.md.
+within :data:`TIE` of the smallest the one changing the fewest previous defaults. :func:`choose`
+applies it; ``readings.csv``, ``readings.md``, ``readings.png`` (ranking agreement and distance
+over the swept values) and ``readings.json`` (the scored combinations and the choice, which
+``python -m diagrams reproduce --readings DIR`` puts into REPORT.md) are written beside the
+sweep's own files (``sweep.json``, ``runs/``, ``summary.*``).
+
+The scenarios have no named parameter sets: the previous defaults are the overrides
+:func:`previous_overrides` gives (``--set`` values), tested as such.
 """
 
 from __future__ import annotations
@@ -175,10 +179,6 @@ def _overrides(t: TableReadings, values: dict, fixed: dict) -> dict:
     for r in t.readings:
         out.update(r.overrides(values[r.name], p))
     return {**out, **fixed}  # a fixed override (e.g. a short t_end in a test) wins over a reading
-
-
-def _scenario_value(v):
-    return list(v) if isinstance(v, tuple) else v
 
 
 def previous_overrides(name: str) -> dict:

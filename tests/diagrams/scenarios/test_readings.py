@@ -105,11 +105,15 @@ def test_cli_readings_errors_name_the_value_and_write_nothing(args, message, tmp
     assert not (tmp_path / "X").exists()
 
 
-def test_report_section_refuses_a_missing_folder_and_points_to_the_command(tmp_path):
+def test_report_section_refuses_a_missing_folder_and_points_to_the_command(tmp_path, capsys):
     from diagrams.scenarios.report import reproduce
 
     with pytest.raises(rd.ReadingsError, match="--readings .*nowhere: no such folder"):
         reproduce(tmp_path / "out", ["thesis.ch2.comparison"], progress=False, readings_dir=tmp_path / "nowhere")
+    argv = ["reproduce", "--out", str(tmp_path / "out"), "--only", "examples.pid_msd", "--readings",
+            str(tmp_path / "nowhere")]
+    assert main(argv) == 2 and "no such folder" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
     lines = "\n".join(readings_section("thesis.ch4.comparison", tmp_path))
     assert "python -m diagrams readings thesis.ch4.comparison --out DIR/thesis.ch4.comparison" in lines
     assert "Chosen reading (the scenario's defaults): Ts = " in lines
