@@ -79,8 +79,8 @@ def readings_section(name: str, readings_dir=None, out_dir=None) -> list[str]:
     lines = ["### How the readings were chosen", "",
              "Rule (README, \"How the readings were chosen\"): a reading must be consistent with the text and "
              "the physics; among those, the one holding the most of the thesis' ranking claims, then the "
-             "closest to its figures (mean |ln(ours / thesis)|; the previous default kept within "
-             f"{rd.TIE:g}), is the default.", ""]
+             "closest to its figures (mean |ln(ours / thesis)|; within "
+             f"{rd.TIE:g} of the closest, the one changing the fewest previous defaults), is the default.", ""]
     chosen = ", ".join(f"{k} = {_value(v)}" for k, v in t.chosen.items())
     previous = ", ".join(f"{k} = {_value(v)}" for k, v in t.previous.items())
     lines += [f"Chosen reading (the scenario's defaults): {chosen}. Previous defaults: {previous} "
