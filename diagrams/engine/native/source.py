@@ -14,6 +14,7 @@ time: a sweep over a gain does not change the source, so it does not rebuild), `
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from importlib.resources import files
 
@@ -78,6 +79,30 @@ def cluster(compiled, forms: dict) -> list:
             if indegree[j] == 0:
                 ready.append(j)
     return [comps[i] for i in order]
+
+
+_IDENT = re.compile(r"\b[A-Za-z_][A-Za-z0-9_]*\b")
+_TEMPLATES: dict = {}
+
+
+def _template(model, kind) -> list[str]:
+    """The C statements of one part of ``model`` (``kind``: a tuple of output ports, DERIVATIVES or
+    UPDATES) in the model's own symbol names and the destinations ``ZT0, ZT1, ...``; printed once
+    per model and part (a diagram only renames: its
+    blocks of one model share the work), in the names lambdify prints too (the same operand order)."""
+    key = (model, kind)
+    if key not in _TEMPLATES:
+        if kind == DERIVATIVES:
+            exprs = list(model.derivative_expressions)
+        elif kind == UPDATES:
+            exprs = list(model.update_expressions)
+        else:
+            exprs = [e for port in kind for e in next(p for p in model.outputs if p.name == port).expressions]
+        # common subexpressions named x0, x1, ... as lambdify names them (sympy orders operands by
+        # name, so the C sums and products come in lambdify's order); locals of the node's C block
+        _TEMPLATES[key] = c_statements([sp.sympify(e) for e in exprs], [f"ZT{j}" for j in range(len(exprs))],
+                                       prefix="x", indent="        ") if exprs else []
+    return _TEMPLATES[key]
 
 
 @dataclass
@@ -190,41 +215,37 @@ class FusedSource:
         b = b if node in (DERIVATIVES, UPDATES) else node[1] if isinstance(node, tuple) else node
         form, blk = self.forms[b], self.c.blocks[b]
         model = form.model
-        mapping = {}
+        names = {}  # the model's symbol names -> the C array entries they are in this diagram
         if model.time is not None:
-            mapping[model.time] = sp.Symbol("t")
+            names[model.time.name] = "t"
         if form.n_states:
             a = self.c.state_slice[b][0]
-            mapping.update({s: sp.Symbol(f"X[{a + i}]") for i, s in enumerate(model.state_symbols)})
+            names.update({s.name: f"X[{a + i}]" for i, s in enumerate(model.state_symbols)})
         if form.n_dstates:
             a = self.discrete_offset[b]
-            mapping.update({s: sp.Symbol(f"XD[{a + i}]") for i, s in enumerate(model.state_symbols)})
+            names.update({s.name: f"XD[{a + i}]" for i, s in enumerate(model.state_symbols)})
         for port, mport in zip(blk.inputs, model.inputs):
-            src = self.c.connections[(b, port.name)]
-            off = self.sig_offset[src]
-            mapping.update({s: sp.Symbol(f"S[{off + e}]") for e, s in enumerate(mport.symbols)})
+            off = self.sig_offset[self.c.connections[(b, port.name)]]
+            names.update({s.name: f"S[{off + e}]" for e, s in enumerate(mport.symbols)})
         po = self.param_offset[b]
-        mapping.update({s: sp.Symbol(f"P[{po + i}]") for i, s in enumerate(model.parameter_symbols)})
-        exprs, targets = [], []
-        for port in self._ports(node) if node not in (DERIVATIVES, UPDATES) else ():
-            off = self.sig_offset[(b, port)]
-            mport = next(p for p in model.outputs if p.name == port)
-            for e, expr in enumerate(mport.expressions):
-                exprs.append(expr)
-                targets.append(f"S[{off + e}]")
+        names.update({s.name: f"P[{po + i}]" for i, s in enumerate(model.parameter_symbols)})
+        targets = []
         if node == DERIVATIVES:
-            exprs, targets = [], []
             a = self.c.state_slice[b][0]
-            for i, expr in enumerate(model.derivative_expressions):
-                exprs.append(expr)
-                targets.append(f"DX[{a + i}]")
-        if node == UPDATES:
-            exprs = list(model.update_expressions)
-            targets = [f"next[{i}]" for i in range(len(exprs))]
-        if not exprs:
+            targets = [f"DX[{a + i}]" for i in range(form.n_states)]
+        elif node == UPDATES:
+            targets = [f"next[{i}]" for i in range(form.n_dstates)]
+        else:
+            ports = self._ports(node)
+            for port in ports:
+                off = self.sig_offset[(b, port)]
+                targets += [f"S[{off + e}]" for e in range(blk.output_port(port).size)]
+        kind = node if node in (DERIVATIVES, UPDATES) else tuple(ports)
+        lines = _template(model, kind)
+        if not lines:
             return []
-        exprs = [sp.sympify(e).xreplace(mapping) for e in exprs]
-        body = c_statements(exprs, targets, prefix=f"w{k}_", indent="        ")
+        names.update({f"ZT{j}": target for j, target in enumerate(targets)})
+        body = [_IDENT.sub(lambda m: names.get(m.group(0), m.group(0)), line) for line in lines]
         what = f"{b}: {type(blk).__name__}" + (" (input-free outputs)" if isinstance(node, tuple) else
                                                f" ({node})" if node in (DERIVATIVES, UPDATES) else "")
         head = f"    {{ /* {what.replace('*/', '* /')} */"
