@@ -21,6 +21,17 @@ def _show_time(variant: str, t: float, t_end: float) -> None:
     print(f"\r  {variant}: t = {t:.6g} of {t_end:g} s", end=end, file=sys.stderr, flush=True)
 
 
+def _variant(scenarios, args):
+    """``(diagram, simulation settings)`` of ``args.name``'s variant ``args.variant`` (default: the first)
+    with the ``--set`` overrides; ScenarioError for a variant it does not have."""
+    sc = scenarios.get(args.name)
+    variants = sc.build(sc.params(scenarios.parse_overrides(args.set)))
+    key = args.variant or next(iter(variants))
+    if key not in variants:
+        raise scenarios.ScenarioError(f"scenario {args.name!r} has no variant {key!r}; variants: {', '.join(variants)}")
+    return variants[key]
+
+
 def _backend_option(parser) -> None:
     parser.add_argument("--backend", choices=("auto", "c", "python"), default="auto",
                         help="evaluate the blocks written as equations in fused generated C ('c'), in Python "
@@ -122,13 +133,7 @@ def main(argv=None) -> int:
                 print(f"error: {e}", file=sys.stderr)
                 return BAD_ARGUMENTS
 
-            sc = scenarios.get(args.name)
-            variants = sc.build(sc.params(scenarios.parse_overrides(args.set)))
-            key = args.variant or next(iter(variants))
-            if key not in variants:
-                raise scenarios.ScenarioError(f"scenario {args.name!r} has no variant {key!r}; "
-                                              f"variants: {', '.join(variants)}")
-            for path in draw(variants[key][0], args.out):
+            for path in draw(_variant(scenarios, args)[0], args.out):
                 print(f"wrote {path}")
         elif args.cmd == "sweep":
             from .scenarios.sweep import parse_grid, sweep
@@ -154,13 +159,7 @@ def main(argv=None) -> int:
         elif args.cmd == "export-ssp":
             from .ssp import export_ssp
 
-            sc = scenarios.get(args.name)
-            variants = sc.build(sc.params(scenarios.parse_overrides(args.set)))
-            key = args.variant or next(iter(variants))
-            if key not in variants:
-                raise scenarios.ScenarioError(f"scenario {args.name!r} has no variant {key!r}; "
-                                              f"variants: {', '.join(variants)}")
-            diagram, sim = variants[key][0], variants[key][1]
+            diagram, sim = _variant(scenarios, args)
             print(f"wrote {export_ssp(diagram, args.out, dt=sim['dt'], t_end=sim['t_end'])}")
         elif args.cmd == "run-ssp":
             from pathlib import Path

@@ -13,6 +13,8 @@ __all__ = ["Result"]
 def _table(compiled, rows) -> np.ndarray:
     """Rows as one array, a column per scalar signal: 2-D blocks of rows (the C loop's logs) as they
     are, a row of per-signal values (the Python loops') flattened."""
+    if len(rows) == 1 and isinstance(rows[0], np.ndarray):
+        return rows[0]
     parts = [r if isinstance(r, np.ndarray) else
              np.concatenate([np.asarray(v, dtype=float).ravel() for v in r]).reshape(1, -1) for r in rows]
     return np.vstack(parts) if parts else np.zeros((0, sum(s.size for s in compiled.signals)))

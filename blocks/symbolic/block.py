@@ -50,7 +50,8 @@ class SymbolicBlock(Block):
                         depends_on=tuple(lay.feedthrough.get(p.name, ()))) for p in lay.outputs]
         self.set_ports(inputs=_declared(self, "inputs", inputs), outputs=_declared(self, "outputs", outputs))
         self._cuts = [(p.offset, p.offset + p.size) for p in lay.outputs]
-        self._f, self._g, self.params_values = self.num._f, self.num._g, self.num.p
+        self.params_values = self.num.p
+        self._f, self._g = self._on_first_call("f"), self._on_first_call("g")
         self._flat = (lambda u: u[0]) if len(lay.inputs) == 1 else (lambda u: [v for ui in u for v in ui])
         self._u0 = list(model.u0)
         if self.n_states and lay.n_outputs == n and not self.feedthrough and self._is_state_output():
@@ -61,9 +62,17 @@ class SymbolicBlock(Block):
         """The model (the name PlantBlock users know)."""
         return self.model
 
+    def _on_first_call(self, which):
+        """A stand-in for the lambdified ``f`` or ``g`` that puts the real one in its place at its
+        first call (lambdify costs time a run on the C backend never needs)."""
+        def first(*args):
+            fn = self.model.function(which, self.num.backend)
+            setattr(self, f"_{which}", fn)
+            return fn(*args)
+        return first
+
     def _is_state_output(self) -> bool:
-        x = np.arange(1.0, self.n_states + 1.0)
-        return list(self._g(0.0, list(x), self._u0, self.params_values)) == list(x)
+        return tuple(self.model.output_expressions) == tuple(self.model.state_symbols)
 
     def initial_state(self):
         return self.x0.copy()

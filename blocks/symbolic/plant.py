@@ -675,12 +675,13 @@ class SymbolicPlant:
             return lambda t, x, u, p: []
         return sp.lambdify(self._args(), exprs, modules=backend, cse=True, docstring_limit=0)
 
-    def _compiled(self, backend: str) -> dict[str, Callable]:
-        """f and g as numeric functions (compiled once per backend)."""
-        key = ("numeric", backend)
+    def function(self, which: str, backend: str = "math") -> Callable:
+        """``f`` (derivatives or updates) or ``g`` (outputs) as a numeric function ``(t, x, u, p)``,
+        lambdified on first use (a diagram run by the C backend never needs it)."""
+        key = ("numeric", backend, which)
         if key not in self._cache:
-            self._cache[key] = {"f": self._lambdify(self.evolution_expressions, backend),
-                                "g": self._lambdify(self.output_expressions, backend)}
+            exprs = {"f": self.evolution_expressions, "g": self.output_expressions}[which]
+            self._cache[key] = self._lambdify(exprs, backend)
         return self._cache[key]
 
     def _compiled_jacobian(self, backend: str, name: str) -> tuple[Callable, int, int]:
@@ -720,8 +721,14 @@ class NumericPlant:
         self.p = tuple(params)
         self.params = dict(zip(plant.parameter_names, self.p))
         self.n_states, self.n_inputs, self.n_outputs = plant.n_states, plant.n_inputs, plant.n_outputs
-        fns = plant._compiled(backend)
-        self._f, self._g = fns["f"], fns["g"]
+
+    @property
+    def _f(self) -> Callable:
+        return self.plant.function("f", self.backend)
+
+    @property
+    def _g(self) -> Callable:
+        return self.plant.function("g", self.backend)
 
     def __repr__(self) -> str:
         return f"NumericPlant({self.plant.name!r}, {self.params}, backend={self.backend!r})"

@@ -30,8 +30,11 @@ def native_fixed_step(run):
     for k_from in range(0, n, chunk):
         rows, failed = prog.fixed_steps(run.t0, run.dt, k_from, min(n, k_from + chunk), every, run.rk4,
                                         log_t[done:], log_s[done:])
-        for t in log_t[done:done + rows].tolist():
-            run.times.append(t)
+        if type(run.times) is list:
+            run.times.extend(log_t[done:done + rows].tolist())
+        else:  # it tells progress(t, t_end) as it grows
+            for t in log_t[done:done + rows].tolist():
+                run.times.append(t)
         done += rows
         if failed >= 0:
             run.rows.append(log_s[:done, :n_sig])

@@ -184,8 +184,7 @@ def discrete_pi(ts=0.01, offset=0.0):
                          discrete_states=[State(z, 0.1)], updates=[z + ts * e], sample_time=ts, offset=offset)
 
 
-@pytest.mark.parametrize("t_end, offset", [(2.0, 0.0), (2.0037, 0.005)])
-def test_discrete_blocks_in_the_c_loop_hit_hold_and_update_as_in_python(t_end, offset):
+def sampled_loop(offset=0.0):
     d = Diagram("sampled loop")
     d.add("m", SymbolicBlock(oscillator()))
     d.add("pi", SymbolicBlock(discrete_pi(0.01, offset)))
@@ -195,6 +194,12 @@ def test_discrete_blocks_in_the_c_loop_hit_hold_and_update_as_in_python(t_end, o
     d.connect("ref.y", "err.u2")
     d.connect("err.y", "pi.e")
     d.connect("pi.F", "m.F")
+    return d
+
+
+@pytest.mark.parametrize("t_end, offset", [(2.0, 0.0), (2.0037, 0.005)])
+def test_discrete_blocks_in_the_c_loop_hit_hold_and_update_as_in_python(t_end, offset):
+    d = sampled_loop(offset)
     compiled = compile_diagram(d, 1e-3, backend="c")
     assert compiled.native.whole and "pi" in compiled.native.fused
     same(simulate(d, t_end, 1e-3, backend="python"), simulate(compiled, t_end, 1e-3))
@@ -203,15 +208,7 @@ def test_discrete_blocks_in_the_c_loop_hit_hold_and_update_as_in_python(t_end, o
 
 
 def test_a_wholly_fused_diagram_with_sampled_blocks_under_scipy_runs_the_fused_runs_around_them():
-    d = Diagram("sampled loop")
-    d.add("m", SymbolicBlock(oscillator()))
-    d.add("pi", SymbolicBlock(discrete_pi(0.01)))
-    d.add("ref", Constant(0.25))
-    d.add("err", Sum("+-"))
-    d.connect("m.pos", "err.u1")
-    d.connect("ref.y", "err.u2")
-    d.connect("err.y", "pi.e")
-    d.connect("pi.F", "m.F")
+    d = sampled_loop()
     compiled = compile_diagram(d, 1e-3, backend="c")
     source = compiled.native.source  # the sampled PI evaluated in Python after the run, read by the derivatives
     assert len(source.runs) == 1 and "pi" not in source.runs[0].blocks and not source.folded
