@@ -26,7 +26,6 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-import control
 import numpy as np
 
 from .discretisation import discrete_matrices
@@ -131,6 +130,8 @@ def discretise(A_c, B_c, Ts, method="euler"):
     A_c = np.asarray(A_c, dtype=float)
     B_c = np.asarray(B_c, dtype=float)
     n, m = B_c.shape
+    import control  # the reference path only: importing python-control costs seconds
+
     sysc = control.ss(A_c, B_c, np.eye(n), np.zeros((n, m)))
     sysd = control.sample_system(sysc, Ts, method=method)
     return np.array(sysd.A, dtype=float), np.array(sysd.B, dtype=float)
