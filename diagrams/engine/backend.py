@@ -3,8 +3,8 @@
 ``"python"``: every block's own Python (a symbolic block's lambdified equations).
 ``"c"``: the blocks that have equations are fused into generated C (:mod:`diagrams.engine.native`);
 no compiler, or code the compiler refuses, is an error.
-``"auto"``: C where a compiler is found, else Python, saying so once per process in one line
-(:class:`NativeBackendWarning`).
+``"auto"``: C where a compiler is found and fusing pays (:func:`worth_fusing`), else Python; a
+missing compiler is said once per process in one line (:class:`NativeBackendWarning`).
 """
 
 from __future__ import annotations
@@ -25,17 +25,27 @@ class NativeBackendWarning(UserWarning):
 _warned = False
 
 
+def worth_fusing(source) -> bool:
+    """Does C pay here? Where the whole diagram is fused, or some run fuses two blocks or more; a
+    mixed diagram whose runs are single blocks pays a C call for each Python call it saves."""
+    return source.whole or any(len(run.blocks) > 1 for run in source.runs)
+
+
 def choose_backend(compiled, backend: str):
     """``(backend used, FusedProgram or None)`` for ``compiled``."""
     if backend == "python":
         return "python", None
     from .native import BuildFailed, CompilerMissing, FusedProgram, fusable_forms
+    from .native.source import FusedSource, cluster
 
     forms = fusable_forms(compiled)
     if not forms:
         return "python", None
+    source = FusedSource(compiled, forms, cluster(compiled, forms))
+    if backend == "auto" and not worth_fusing(source):
+        return "python", None
     try:
-        program = FusedProgram(compiled, forms)  # reorders compiled.components (fewer runs)
+        program = FusedProgram(compiled, forms, source)  # reorders compiled.components (fewer runs)
         return "c", program
     except (CompilerMissing, BuildFailed) as exc:
         if backend == "c":

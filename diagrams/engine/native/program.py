@@ -29,11 +29,10 @@ def _ptr(a: np.ndarray):
 class FusedProgram:
     """The C of ``compiled``'s fused blocks (``forms``: name -> SymbolicBlock), built or cached."""
 
-    def __init__(self, compiled, forms: dict):
-        order = cluster(compiled, forms)
-        source = FusedSource(compiled, forms, order)
+    def __init__(self, compiled, forms: dict, source: FusedSource | None = None):
+        source = source or FusedSource(compiled, forms, cluster(compiled, forms))
         self.lib, self.build_seconds, self.built = build_library(source.text)
-        compiled.components = order  # only once the library is there (a failed build keeps the order)
+        compiled.components = source.components  # only once the library is there (a failed build keeps the order)
         self.source = source
         self.forms = forms
         n_x = max(compiled.n_states, 1)

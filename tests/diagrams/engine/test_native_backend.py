@@ -215,3 +215,14 @@ def test_a_wholly_fused_diagram_with_sampled_blocks_under_scipy_runs_the_fused_r
     assert source.derivative_ext == [("pi", "F")]
     same(simulate(d, 1.0, 1e-3, solver="RK45", backend="python"), simulate(compiled, 1.0, 1e-3, solver="RK45"),
          rel=1e-12)
+
+
+def test_auto_keeps_python_where_only_single_blocks_would_fuse_between_python_ones():
+    d = Diagram("one fused block")
+    d.add("m", SymbolicBlock(oscillator()))
+    d.add("py", PyGain())
+    d.connect("m.pos", "py.u")
+    d.connect("py.y", "m.F")
+    assert compile_diagram(d, 1e-3, backend="auto").backend == "python"
+    assert compile_diagram(d, 1e-3, backend="c").backend == "c"
+    assert compile_diagram(loop_diagram(), 1e-3, backend="auto").backend == "c"
