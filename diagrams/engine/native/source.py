@@ -15,6 +15,7 @@ time: a sweep over a gain does not change the source, so it does not rebuild), `
 from __future__ import annotations
 
 import re
+import weakref
 from dataclasses import dataclass, field
 from importlib.resources import files
 
@@ -82,7 +83,7 @@ def cluster(compiled, forms: dict) -> list:
 
 
 _IDENT = re.compile(r"\b[A-Za-z_][A-Za-z0-9_]*\b")
-_TEMPLATES: dict = {}
+_TEMPLATES: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()  # model -> {kind: lines}
 
 
 def _template(model, kind) -> list[str]:
@@ -90,8 +91,8 @@ def _template(model, kind) -> list[str]:
     UPDATES) in the model's own symbol names and the destinations ``ZT0, ZT1, ...``; printed once
     per model and part (a diagram only renames: its
     blocks of one model share the work), in the names lambdify prints too (the same operand order)."""
-    key = (model, kind)
-    if key not in _TEMPLATES:
+    parts = _TEMPLATES.setdefault(model, {})
+    if kind not in parts:
         if kind == DERIVATIVES:
             exprs = list(model.derivative_expressions)
         elif kind == UPDATES:
@@ -100,9 +101,9 @@ def _template(model, kind) -> list[str]:
             exprs = [e for port in kind for e in next(p for p in model.outputs if p.name == port).expressions]
         # common subexpressions named x0, x1, ... as lambdify names them (sympy orders operands by
         # name, so the C sums and products come in lambdify's order); locals of the node's C block
-        _TEMPLATES[key] = c_statements([sp.sympify(e) for e in exprs], [f"ZT{j}" for j in range(len(exprs))],
+        parts[kind] = c_statements([sp.sympify(e) for e in exprs], [f"ZT{j}" for j in range(len(exprs))],
                                        prefix="x", indent="        ") if exprs else []
-    return _TEMPLATES[key]
+    return parts[kind]
 
 
 @dataclass
