@@ -28,6 +28,15 @@ class _Elementwise(Block):
         law = self.law
         return ([law(v) for v in u[0]],)
 
+    def as_symbolic(self):
+        from ..symbolic.library import elementwise
+
+        kind = type(self).__name__
+        if kind not in ("DeadZone", "Abs", "Sign"):
+            return None
+        values = {"lower": self.lower, "upper": self.upper} if kind == "DeadZone" else {}
+        return elementwise(kind, self.output_port("y").size, **values)
+
 
 class RateLimiter(Block):
     """The output follows ``u`` with its rate bounded to ``[falling, rising]`` (units of u per s).
@@ -73,6 +82,11 @@ class RateLimiter(Block):
 
     def update(self, t, xd, u):
         return self.compute_outputs(t, xd, u)[0]
+
+    def as_symbolic(self):
+        from ..symbolic.library import rate_limiter
+
+        return rate_limiter(len(self.y0), self.sample_time, self.y0, self.rising, self.falling, self.tau)
 
 
 class DeadZone(_Elementwise):
@@ -158,6 +172,11 @@ class Switch(Block):
     def compute_outputs(self, t, x, u):
         return ([a if self.law(c) else b for a, c, b in zip(u[0], u[1], u[2])],)
 
+    def as_symbolic(self):
+        from ..symbolic.library import switch
+
+        return switch(self.criterion, self.output_port("y").size, self.threshold)
+
 
 class MinMax(Block):
     """The element-wise ``"min"`` or ``"max"`` of inputs ``u1 .. un`` (each of ``size``); with one input
@@ -176,3 +195,8 @@ class MinMax(Block):
         if len(u) == 1:
             return ([self.law(u[0])],)
         return ([self.law(vs) for vs in zip(*u)],)
+
+    def as_symbolic(self):
+        from ..symbolic.library import minmax
+
+        return minmax(self.function, len(self.inputs), self.inputs[0].size)

@@ -1,4 +1,5 @@
-"""The equations of the library's simplest blocks (Constant, Gain, Sum), for the C backend.
+"""The equations of the library's simple blocks (Constant, Gain, Sum; DeadZone, Abs, Sign, Switch,
+MinMax, RateLimiter), for the C backend.
 
 ``Constant(...).as_symbolic()`` and its kin return these: a :class:`SymbolicBlock` with the same
 ports and values, so the master fuses them with the symbolic blocks around them. The Python
@@ -13,9 +14,9 @@ from functools import cache
 import sympy as sp
 
 from .block import SymbolicBlock
-from .plant import Input, Output, SymbolicParameter, SymbolicPlant
+from .plant import Input, Output, State, SymbolicParameter, SymbolicPlant
 
-__all__ = ["constant", "gain", "signed_sum"]
+__all__ = ["constant", "gain", "signed_sum", "elementwise", "switch", "minmax", "rate_limiter"]
 
 
 @cache
@@ -52,3 +53,81 @@ def _sum_model(signs: tuple, n: int) -> SymbolicPlant:
 
 def signed_sum(signs, n: int) -> SymbolicBlock:
     return SymbolicBlock(_sum_model(tuple(signs), n))
+
+
+def _elementwise_law(kind: str, u, p):
+    """The sympy law of the element-wise blocks of ``blocks.library.discontinuities``."""
+    if kind == "DeadZone":
+        lower, upper = p
+        return sp.Piecewise((u - upper, u > upper), (u - lower, u < lower), (sp.S.Zero, True))
+    if kind == "Abs":
+        return sp.Abs(u)
+    if kind == "Sign":
+        return sp.sign(u)
+    raise KeyError(kind)
+
+
+_ELEMENTWISE_PARAMETERS = {"DeadZone": ("lower", "upper"), "Abs": (), "Sign": ()}
+
+
+@cache
+def _elementwise_model(kind: str, n: int) -> SymbolicPlant:
+    u = sp.symbols(f"u0:{n}")
+    p = [sp.Symbol(name) for name in _ELEMENTWISE_PARAMETERS[kind]]
+    return SymbolicPlant(kind, f"element-wise {kind}", inputs=[Input("u", list(u))],
+                         parameters=[SymbolicParameter(s, 0.0) for s in p],
+                         outputs=[Output("y", [_elementwise_law(kind, ui, p) for ui in u])])
+
+
+def elementwise(kind: str, n: int, **values) -> SymbolicBlock:
+    """DeadZone (``lower``, ``upper``), Abs or Sign on ``n`` elements, as equations."""
+    return SymbolicBlock(_elementwise_model(kind, n), **values)
+
+
+@cache
+def _switch_model(criterion: str, n: int) -> SymbolicPlant:
+    u1, u2, u3 = (sp.symbols(f"u{j}_0:{n}") for j in (1, 2, 3))
+    th = sp.Symbol("threshold")
+    passes = {">=": lambda c: c >= th, ">": lambda c: c > th, "!=0": lambda c: sp.Ne(c, 0)}[criterion]
+    return SymbolicPlant("Switch", f"y = u1 where u2 {criterion} threshold, else u3",
+                         inputs=[Input(f"u{j}", list(s)) for j, s in ((1, u1), (2, u2), (3, u3))],
+                         parameters=[SymbolicParameter(th, 0.0)],
+                         outputs=[Output("y", [sp.Piecewise((a, passes(c)), (b, True)) for a, c, b in zip(u1, u2, u3)])])
+
+
+def switch(criterion: str, n: int, threshold: float) -> SymbolicBlock:
+    return SymbolicBlock(_switch_model(criterion, n), threshold=threshold)
+
+
+@cache
+def _minmax_model(function: str, n_inputs: int, n: int) -> SymbolicPlant:
+    f = sp.Min if function == "min" else sp.Max
+    us = [sp.symbols(f"u{j + 1}_0:{n}") for j in range(n_inputs)]
+    y = [f(*us[0])] if n_inputs == 1 else [f(*(u[i] for u in us)) for i in range(n)]
+    return SymbolicPlant("MinMax", f"element-wise {function}", outputs=[Output("y", y)],
+                         inputs=[Input(f"u{j + 1}", list(u)) for j, u in enumerate(us)])
+
+
+def minmax(function: str, n_inputs: int, n: int) -> SymbolicBlock:
+    return SymbolicBlock(_minmax_model(function, n_inputs, n))
+
+
+@cache
+def _rate_limiter_model(n: int, discrete: bool, ts: float | None) -> SymbolicPlant:
+    u, y = sp.symbols(f"u0:{n}"), sp.symbols(f"y0:{n}")
+    rising, falling, tau = sp.symbols("rising falling tau")
+    params = [SymbolicParameter(rising, 1.0), SymbolicParameter(falling, -1.0), SymbolicParameter(tau, 1e-3)]
+    if discrete:
+        step = [yi + sp.Min(sp.Max(ui - yi, falling * ts), rising * ts) for ui, yi in zip(u, y)]
+        return SymbolicPlant("RateLimiter", "y_k = y_{k-1} + clip(u_k - y_{k-1}, falling Ts, rising Ts)",
+                             inputs=[Input("u", list(u))], outputs=[Output("y", step)], parameters=params,
+                             discrete_states=[State(yi) for yi in y], updates=step, sample_time=ts)
+    return SymbolicPlant("RateLimiter", "dy/dt = clip((u - y) / tau, falling, rising)",
+                         inputs=[Input("u", list(u))], outputs=[Output("y", list(y))], parameters=params,
+                         states=[State(yi) for yi in y],
+                         derivatives=[sp.Min(sp.Max((ui - yi) / tau, falling), rising) for ui, yi in zip(u, y)])
+
+
+def rate_limiter(n: int, sample_time, y0, rising: float, falling: float, tau: float) -> SymbolicBlock:
+    return SymbolicBlock(_rate_limiter_model(n, sample_time is not None, sample_time), x0=y0,
+                         rising=rising, falling=falling, tau=tau)

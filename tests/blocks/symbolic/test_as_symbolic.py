@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from blocks import Constant, Gain, Sum
+from blocks import Abs, Constant, DeadZone, Gain, MinMax, RateLimiter, Sign, Sum, Switch
 from blocks.robots.tracking import TrackingLaw
 from blocks.robots.unicycle import Unicycle
 from blocks.testing import check_block
@@ -17,6 +17,16 @@ CASES = {
     "Sum ++-": lambda: Sum("++-", size=1),
     "Unicycle": lambda: Unicycle(q0=(0.1, -0.2, 0.3), d=0.1),
     "TrackingLaw": lambda: TrackingLaw(kx=1.5, ky=4.0, kth=2.5),
+    "DeadZone": lambda: DeadZone(-0.5, 1.0, size=2),
+    "Abs": lambda: Abs(size=2),
+    "Sign": lambda: Sign(size=3),
+    "Switch >=": lambda: Switch(0.5, ">=", size=2),
+    "Switch >": lambda: Switch(0.0, ">", size=1),
+    "Switch !=0": lambda: Switch(0.0, "!=0", size=2),
+    "MinMax min 3": lambda: MinMax("min", 3, size=2),
+    "MinMax max 1": lambda: MinMax("max", 1, size=3),
+    "RateLimiter continuous": lambda: RateLimiter(2.0, -0.5, tau=0.01, y0=0.3, size=2),
+    "RateLimiter discrete": lambda: RateLimiter(2.0, -0.5, sample_time=0.01, y0=0.3, size=2),
 }
 
 
@@ -32,7 +42,9 @@ def test_same_ports_and_a_clean_check(name):
     assert ports(form) == ports(blk)
     assert (form.n_states, form.n_dstates) == (blk.n_states, blk.n_dstates)
     assert np.array_equal(form.initial_state(), blk.initial_state())
-    check_block(form)
+    # a "!= 0" switch passes u3 only where the control is exactly 0, which random probes never hit
+    check_block(form, inputs={"u2": lambda rng: rng.choice([0.0, 1.0], size=form.inputs[1].size)}
+                if name == "Switch !=0" else None)
 
 
 @pytest.mark.parametrize("name", CASES)
@@ -43,11 +55,17 @@ def test_same_values_at_random_points(name, data):
     form = blk.as_symbolic()
     floats = st.floats(-10, 10, allow_nan=False)
     u = {p.name: data.draw(st.lists(floats, min_size=p.size, max_size=p.size)) for p in blk.inputs}
-    x = data.draw(st.lists(floats, min_size=blk.n_states, max_size=blk.n_states)) if blk.n_states else None
+    n = blk.n_states or blk.n_dstates
+    x = data.draw(st.lists(floats, min_size=n, max_size=n)) if n else None
     t = data.draw(st.floats(0, 100))
+    if isinstance(blk, Switch) and data.draw(st.booleans()):  # the control exactly at the threshold
+        u["u2"][0] = blk.threshold
     got = form.evaluate(t, x, **u)
     want = {blk.outputs[0].name: x} if blk.outputs_are_states else blk.evaluate(t, x, **u)
     for port in want:
         assert np.allclose(got[port], want[port], rtol=1e-13, atol=1e-13), port
     if blk.n_states:
         assert np.allclose(form.eval_derivatives(t, x, **u), blk.eval_derivatives(t, x, **u), rtol=1e-13, atol=1e-13)
+    if blk.n_dstates:
+        assert np.allclose(form.eval_update(t, x, **u), blk.eval_update(t, x, **u), rtol=1e-13, atol=1e-13)
+        assert (form.sample_time, form.offset) == (blk.sample_time, blk.offset)
