@@ -2,11 +2,10 @@
 
     python -m fmus list
     python -m fmus export NAME [--fmi 2.0|3.0] [--interfaces cs,me] [--out FILE.fmu] [--source-only]
-    python -m fmus bench
 
 Errors print one line ``error: ...`` on stderr. Exit status 2: bad arguments (an unknown command
 or option, a missing NAME, an unknown plant, FMI version or interface), nothing done; status 1: the
-export or the benchmark failed (the output folder does not exist, the binary could not be built, an
+export failed (the output folder does not exist, the binary could not be built, an
 FMU failed).
 """
 
@@ -26,10 +25,9 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="python -m fmus", description="Export the thesis plants as FMUs; time imported FMUs.")
+    parser = _Parser(prog="python -m fmus", description="Export the thesis plants as FMUs.")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     commands.add_parser("list", help="list the exportable plants")
-    commands.add_parser("bench", help="time a closed loop with its plant as an imported FMU (ME and CS)")
     export = commands.add_parser("export", help="export a plant as an FMU")
     export.add_argument("name", metavar="NAME", help="plant name (see `python -m fmus list`)")
     export.add_argument("--fmi", default="2.0", metavar="VERSION", help="FMI version: 2.0 or 3.0 (default 2.0)")
@@ -56,16 +54,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         for name in sorted(PLANTS):
             print(f"{name}\t{PLANTS[name]().description}")
         return 0
-    if args.command == "bench":
-        from fmus.bench import run
-        from fmus.importer import FmuError
-
-        try:
-            run()
-        except (FMUBuildError, FmuError, OSError) as error:
-            return _error(error)
-        return 0
-
     from fmus.export import export_fmu
     from fmus.export.fmu import resolve_interfaces, resolve_plant, resolve_version
 

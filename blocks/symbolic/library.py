@@ -55,33 +55,27 @@ def signed_sum(signs, n: int) -> SymbolicBlock:
     return SymbolicBlock(_sum_model(tuple(signs), n))
 
 
-def _elementwise_law(kind: str, u, p):
-    """The sympy law of the element-wise blocks of ``blocks.library.discontinuities``."""
-    if kind == "DeadZone":
-        lower, upper = p
-        return sp.Piecewise((u - upper, u > upper), (u - lower, u < lower), (sp.S.Zero, True))
-    if kind == "Abs":
-        return sp.Abs(u)
-    if kind == "Sign":
-        return sp.sign(u)
-    raise KeyError(kind)
-
-
-_ELEMENTWISE_PARAMETERS = {"DeadZone": ("lower", "upper"), "Abs": (), "Sign": ()}
+#: The element-wise blocks of ``blocks.library.discontinuities``: their parameters and sympy law.
+_ELEMENTWISE = {
+    "DeadZone": (("lower", "upper"), lambda u, lower, upper: sp.Piecewise(
+        (u - upper, u > upper), (u - lower, u < lower), (sp.S.Zero, True))),
+    "Abs": ((), sp.Abs),
+    "Sign": ((), sp.sign),
+}
 
 
 @cache
 def _elementwise_model(kind: str, n: int) -> SymbolicPlant:
-    u = sp.symbols(f"u0:{n}")
-    p = [sp.Symbol(name) for name in _ELEMENTWISE_PARAMETERS[kind]]
+    names, law = _ELEMENTWISE[kind]
+    u, p = sp.symbols(f"u0:{n}"), [sp.Symbol(name) for name in names]
     return SymbolicPlant(kind, f"element-wise {kind}", inputs=[Input("u", list(u))],
                          parameters=[SymbolicParameter(s, 0.0) for s in p],
-                         outputs=[Output("y", [_elementwise_law(kind, ui, p) for ui in u])])
+                         outputs=[Output("y", [law(ui, *p) for ui in u])])
 
 
-def elementwise(kind: str, n: int, **values) -> SymbolicBlock:
-    """DeadZone (``lower``, ``upper``), Abs or Sign on ``n`` elements, as equations."""
-    return SymbolicBlock(_elementwise_model(kind, n), **values)
+def elementwise(kind: str, n: int, **values) -> SymbolicBlock | None:
+    """DeadZone (``lower``, ``upper``), Abs or Sign on ``n`` elements, as equations (None for another kind)."""
+    return SymbolicBlock(_elementwise_model(kind, n), **values) if kind in _ELEMENTWISE else None
 
 
 @cache

@@ -6,6 +6,7 @@ run in the same process and prints a table of ratios (machines differ by 2-4x; r
 * :mod:`.fractional`  accuracy and cost per step of the fractional operators;
 * :mod:`.predictive`  cost per sample of chapter 4's discrete laws;
 * :mod:`.formation`   chapter 3's formation of 10 to 1000 robots against a numpy loop;
+* :mod:`.fmu_plant`   the unicycle loop with its plant native and as an imported FMU (ME, CS; FMI 2.0, 3.0);
 * :mod:`.sweep`       a sweep on dask.distributed against a serial loop (``python -m diagrams.bench.sweep``).
 """
 
@@ -14,9 +15,9 @@ __all__ = ["run"]
 
 def run() -> None:
     """Print every benchmark table but the sweep's (the command line's ``bench``)."""
-    from . import backends, formation, fractional, predictive, unicycle
+    from . import backends, fmu_plant, formation, fractional, predictive, unicycle
 
-    for i, mod in enumerate((unicycle, backends, fractional, predictive, formation)):
+    for i, mod in enumerate((unicycle, backends, fractional, predictive, formation, fmu_plant)):
         if i:
             print()
         mod.print_table()

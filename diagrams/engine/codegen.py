@@ -27,6 +27,7 @@ from __future__ import annotations
 import numpy as np
 
 from .loops import LoopSolver
+from .nodes import block_of
 
 __all__ = ["generate", "hit_test", "END"]
 
@@ -165,7 +166,7 @@ class _Emitter:
         if self.native is not None and any(self.c.blocks[b].n_states for b in self.native.forms):
             lines.append(f"X_[:{self.c.n_states}] = x")  # the fused runs read the states from X_
         for k, (comp, loop) in enumerate(self.c.components):
-            if needed is not None and not any((b[1] if isinstance(b, tuple) else b) in needed for b in comp):
+            if needed is not None and not any(block_of(b) in needed for b in comp):
                 continue
             run = self.run_of.get(comp[0]) if not loop else None
             if run is not None:

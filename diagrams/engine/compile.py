@@ -24,6 +24,7 @@ from blocks.core import Block
 from ..errors import AlgebraicLoopError, AlgebraicLoopWarning, DiagramError
 from ..graph import Diagram, flatten, sccs
 from .codegen import generate
+from .nodes import PRE
 from . import firstcheck
 from .loops import LoopSolver
 from .cosim import COUPLINGS, EXTRAPOLATIONS, Coupling
@@ -31,8 +32,6 @@ from .backend import BACKENDS, choose_backend
 
 __all__ = ["Compiled", "compile_diagram", "ARRAY_MODE_STATES"]
 
-#: Tag of the node that evaluates a block's input-free outputs ahead of the rest: ``(PRE, name)``.
-PRE = "pre"
 
 #: Above this many continuous states the state is a numpy array; below, a list of floats.
 ARRAY_MODE_STATES = 24

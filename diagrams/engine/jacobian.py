@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .nodes import block_of
+
 __all__ = ["IMPLICIT", "exact_jacobian"]
 
 IMPLICIT = ("Radau", "BDF", "LSODA")
@@ -41,7 +43,7 @@ def exact_jacobian(c):
         if form is None:
             return None
         forms[b] = form
-    order = [b for b in dict.fromkeys(n[1] if isinstance(n, tuple) else n
+    order = [b for b in dict.fromkeys(block_of(n)
                                       for comp, _ in c.components for n in comp) if b in needed]
     n = c.n_states
 

@@ -13,7 +13,7 @@ import ctypes
 import numpy as np
 
 from .compiler import build_library
-from .source import FusedSource, cluster
+from .source import FusedSource
 
 __all__ = ["FusedProgram"]
 
@@ -27,10 +27,10 @@ def _ptr(a: np.ndarray):
 
 
 class FusedProgram:
-    """The C of ``compiled``'s fused blocks (``forms``: name -> SymbolicBlock), built or cached."""
+    """The C of ``compiled``'s fused blocks (``forms``: name -> SymbolicBlock; ``source``: their
+    :class:`~.source.FusedSource`, in its clustered order), built or cached."""
 
-    def __init__(self, compiled, forms: dict, source: FusedSource | None = None):
-        source = source or FusedSource(compiled, forms, cluster(compiled, forms))
+    def __init__(self, compiled, forms: dict, source: FusedSource):
         self.lib, self.build_seconds, self.built = build_library(source.text)
         compiled.components = source.components  # only once the library is there (a failed build keeps the order)
         self.source = source
@@ -72,18 +72,6 @@ class FusedProgram:
         """The blocks' current parameter values into ``P``."""
         if self.source.params:
             self.P[:] = [v for form in self.forms.values() for v in form.params_values]
-
-    def signals_row(self) -> list:
-        """``S`` as the master's row of signals: one list per signal."""
-        values, row, n = self.S.tolist(), [], 0
-        for size in self.sizes:
-            row.append(values[n:n + size])
-            n += size
-        return tuple(row)
-
-    @property
-    def sizes(self) -> list[int]:
-        return [s.size for s in self.source.c.signals]
 
     # -- the wholly fused loop ---------------------------------------------------------
     def start(self, x0) -> None:

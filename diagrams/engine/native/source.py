@@ -23,9 +23,10 @@ import sympy as sp
 
 from blocks.symbolic.ccode import c_statements, render
 
+from ..nodes import block_of
+
 __all__ = ["FusedSource", "fusable_forms"]
 
-PRE = "pre"  # the tag of compile's input-free output nodes: (PRE, block)
 DERIVATIVES = "derivatives"  # the derivatives of a block, after every output is known
 UPDATES = "updates"  # the discrete updates of a sampled block, after the point's signals are logged
 
@@ -34,7 +35,7 @@ def fusable_forms(compiled) -> dict:
     """{block name: its SymbolicBlock form} of the blocks that can be fused: continuous and
     algebraic ones; the discrete (sampled) ones too where every block of the diagram is fused
     (then the whole loop runs in C, discrete updates at their hits included)."""
-    looped = {b[1] if isinstance(b, tuple) else b for comp, loop in compiled.components if loop for b in comp}
+    looped = {block_of(b) for comp, loop in compiled.components if loop for b in comp}
     forms = {}
     for b, blk in compiled.blocks.items():
         if blk.hybrid or blk.cosim or b in looped:
@@ -66,7 +67,7 @@ def cluster(compiled, forms: dict) -> list:
     def fused(i):
         comp, loop = comps[i]
         node = comp[0]
-        b = node[1] if isinstance(node, tuple) else node
+        b = block_of(node)
         return not loop and b in forms and b not in compiled.timing  # sampled ones are never in a run
 
     ready, order = [i for i in succ if indegree[i] == 0], []
@@ -118,7 +119,7 @@ class Run:
 
     @property
     def blocks(self) -> set:
-        return {n[1] if isinstance(n, tuple) else n for n in self.nodes}
+        return {block_of(n) for n in self.nodes}
 
 
 class FusedSource:
@@ -152,7 +153,7 @@ class FusedSource:
         runs, current = [], None
         for comp, loop in self.components:
             node = comp[0]
-            b = node[1] if isinstance(node, tuple) else node
+            b = block_of(node)
             if loop or b not in self.forms or b in self.c.timing:
                 current = None
                 continue
@@ -162,9 +163,8 @@ class FusedSource:
             current.nodes.append(node)
         self.in_runs = set().union(*(run.blocks for run in runs))  # what Python does not evaluate
         for run in runs:
-            inside = run.blocks
             for node in run.nodes:
-                b = node[1] if isinstance(node, tuple) else node
+                b = block_of(node)
                 ports = self._ports(node)
                 run.outs += [(b, p) for p in ports]
                 blk = self.c.blocks[b]
@@ -175,7 +175,6 @@ class FusedSource:
                     src = self.c.connections[(b, port.name)]
                     if src[0] not in self.in_runs and src not in run.ext:
                         run.ext.append(src)
-            del inside
         return runs
 
     def _fold(self) -> bool:
@@ -185,7 +184,7 @@ class FusedSource:
             return False
         last = self.runs[-1]
         nodes = [comp[0] for comp, _ in self.components]
-        before = {n[1] if isinstance(n, tuple) else n for n in nodes[:nodes.index(last.nodes[0])]}
+        before = {block_of(n) for n in nodes[:nodes.index(last.nodes[0])]}
         if not all(sig[0] in before for sig in self.derivative_ext):
             return False
         last.ext += [sig for sig in self.derivative_ext if sig not in last.ext]
@@ -213,7 +212,7 @@ class FusedSource:
 
     def _node_code(self, node, k: int, b: str | None = None) -> list[str]:
         """The C statements of one node: its outputs (or, ``node`` = DERIVATIVES, block ``b``'s derivatives)."""
-        b = b if node in (DERIVATIVES, UPDATES) else node[1] if isinstance(node, tuple) else node
+        b = b if node in (DERIVATIVES, UPDATES) else block_of(node)
         form, blk = self.forms[b], self.c.blocks[b]
         model = form.model
         names = {}  # the model's symbol names -> the C array entries they are in this diagram
@@ -265,7 +264,7 @@ class FusedSource:
         code = {}  # node -> its C lines
         for comp, loop in self.components:
             node = comp[0]
-            b = node[1] if isinstance(node, tuple) else node
+            b = block_of(node)
             if not loop and b in self.forms:
                 code[node] = self._node_code(node, k)
                 k += 1

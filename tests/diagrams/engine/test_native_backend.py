@@ -38,10 +38,11 @@ def controller():
                          parameters=[SymbolicParameter(a, 1.5)], time=t)
 
 
-def loop_diagram(k_value=4.0):
+def loop_diagram(k_value=4.0, law=None):
+    """The oscillator under a law (default: the saturated PD) of the error to a constant reference."""
     d = Diagram("loop")
     d.add("m", SymbolicBlock(oscillator(), k=k_value))
-    d.add("ctrl", SymbolicBlock(controller()))
+    d.add("ctrl", law or SymbolicBlock(controller()))
     d.add("ref", Constant(0.25))
     d.add("err", Sum("+-"))
     d.connect("m.pos", "err.u1")
@@ -185,23 +186,14 @@ def discrete_pi(ts=0.01, offset=0.0):
 
 
 def sampled_loop(offset=0.0):
-    d = Diagram("sampled loop")
-    d.add("m", SymbolicBlock(oscillator()))
-    d.add("pi", SymbolicBlock(discrete_pi(0.01, offset)))
-    d.add("ref", Constant(0.25))
-    d.add("err", Sum("+-"))
-    d.connect("m.pos", "err.u1")
-    d.connect("ref.y", "err.u2")
-    d.connect("err.y", "pi.e")
-    d.connect("pi.F", "m.F")
-    return d
+    return loop_diagram(law=SymbolicBlock(discrete_pi(0.01, offset)))
 
 
 @pytest.mark.parametrize("t_end, offset", [(2.0, 0.0), (2.0037, 0.005)])
 def test_discrete_blocks_in_the_c_loop_hit_hold_and_update_as_in_python(t_end, offset):
     d = sampled_loop(offset)
     compiled = compile_diagram(d, 1e-3, backend="c")
-    assert compiled.native.whole and "pi" in compiled.native.fused
+    assert compiled.native.whole and "ctrl" in compiled.native.fused
     same(simulate(d, t_end, 1e-3, backend="python"), simulate(compiled, t_end, 1e-3))
     same(simulate(d, t_end, 1e-3, backend="python", log_interval=0.005),
          simulate(compiled, t_end, 1e-3, log_interval=0.005))
@@ -211,8 +203,8 @@ def test_a_wholly_fused_diagram_with_sampled_blocks_under_scipy_runs_the_fused_r
     d = sampled_loop()
     compiled = compile_diagram(d, 1e-3, backend="c")
     source = compiled.native.source  # the sampled PI evaluated in Python after the run, read by the derivatives
-    assert len(source.runs) == 1 and "pi" not in source.runs[0].blocks and not source.folded
-    assert source.derivative_ext == [("pi", "F")]
+    assert len(source.runs) == 1 and "ctrl" not in source.runs[0].blocks and not source.folded
+    assert source.derivative_ext == [("ctrl", "F")]
     same(simulate(d, 1.0, 1e-3, solver="RK45", backend="python"), simulate(compiled, 1.0, 1e-3, solver="RK45"),
          rel=1e-12)
 

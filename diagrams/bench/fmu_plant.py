@@ -1,10 +1,12 @@
-"""Benchmark printed by ``python -m fmus bench``: the cost of a plant imported as an FMU.
+"""The cost of a plant imported as an FMU (a table of ``python -m diagrams bench``).
 
 The closed loop of ``python -m diagrams bench`` (a unicycle tracking the unit
 circle, T = 20 s, RK4, dt = 1 ms) with its plant as the native symbolic block
 and as this project's exported unicycle imported back with :class:`FmuBlock`,
 FMI 2.0 and 3.0, model exchange (integrated by the master: 4 FMU evaluations
-per step) and co-simulation (one ``doStep`` per step, internal RK4 at 1 ms).
+per step) and co-simulation (one ``doStep`` per step, internal RK4 at 1 ms). Every case runs on
+the Python backend, so the table compares the plant's forms, not the backends. It lives in
+``diagrams`` (which may import ``fmus``), not in ``fmus`` (which must not import ``diagrams``).
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["run"]
+__all__ = ["run", "print_table"]
 
 T, DT = 20.0, 1e-3
 
@@ -24,7 +26,7 @@ def _diagram(plant):
     from blocks import Demux
     from blocks.robots.tracking import TrackingLaw
     from blocks.robots.trajectories import Circle
-    from diagrams import Diagram
+    from ..graph import Diagram
 
     d = Diagram("unicycle tracking")
     d.add("ref", Circle(radius=1.0, omega=1.0))
@@ -43,10 +45,10 @@ def _diagram(plant):
 def run(t_end: float = T) -> list[tuple]:
     from blocks.symbolic import PlantBlock
     from blocks.robots.models import unicycle
-    from diagrams import simulate
+    from fmus.export import export_fmu
+    from fmus.importer import FmuBlock
 
-    from .export import export_fmu
-    from .importer import FmuBlock
+    from ..engine import simulate
 
     q0 = {"x": 0.5, "y": -0.5, "theta": 0.0}
     rows, ref = [], None
@@ -61,7 +63,7 @@ def run(t_end: float = T) -> list[tuple]:
         for label, make in cases:
             d = _diagram(make())
             t0 = time.perf_counter()
-            res = simulate(d, t_end, DT)
+            res = simulate(d, t_end, DT, backend="python")
             wall = time.perf_counter() - t0
             q = res["robot.q"]
             ref = q if ref is None else ref
@@ -71,3 +73,8 @@ def run(t_end: float = T) -> list[tuple]:
     for label, wall, per, err in rows:
         print(f"{label:22s} {wall:8.3f} {per:9.1f} {err:20.2e}")
     return rows
+
+
+def print_table() -> None:
+    """Print the FMU-plant table."""
+    run()
