@@ -1,5 +1,5 @@
 """Models written once as sympy equations: the model (:mod:`.plant`), its block (:mod:`.block`) and
-their C code (:mod:`.ccode`).
+their C code (:mod:`.ccode`), and a whole model for export (:mod:`.system`).
 
 The same expressions give the block's numeric functions, the fused C of a compiled diagram
 (``diagrams.engine.native``) and the C code of an exported FMU (:mod:`fmus.export`), so none can
@@ -7,8 +7,9 @@ drift apart.
 """
 
 from .block import PlantBlock, SymbolicBlock
+from .system import SymbolicSystem
 from .plant import (Constraint, Dependency, Input, NumericPlant, Output, PortLayout, PortSpec, Scalar, State,
                     SymbolicParameter, SymbolicPlant)
 
 __all__ = ["PlantBlock", "SymbolicBlock", "Constraint", "Dependency", "Input", "NumericPlant", "Output", "PortLayout", "PortSpec",
-           "Scalar", "State", "SymbolicParameter", "SymbolicPlant"]
+           "Scalar", "State", "SymbolicParameter", "SymbolicPlant", "SymbolicSystem"]

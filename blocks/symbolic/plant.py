@@ -54,6 +54,8 @@ __all__ = [
     "PortLayout",
     "SymbolicPlant",
     "NumericPlant",
+    "dependencies",
+    "exact_jacobian",
 ]
 
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
@@ -298,7 +300,7 @@ def _flatten_ports(ports: Sequence[Input] | Sequence[Output]) -> tuple[Scalar, .
     return tuple(scalars)
 
 
-def _jacobian(f: sp.Matrix, wrt: list) -> sp.Matrix:
+def exact_jacobian(f: sp.Matrix, wrt: list) -> sp.Matrix:
     """The Jacobian of ``f`` with respect to ``wrt``, every symbol taken as real, and the
     derivatives of the non-smooth functions taken almost everywhere: d|e|/de = sign(e),
     d sign(e)/de = 0 (DiracDelta dropped), Heaviside(a) = 1 for a > 0 and 0 otherwise."""
@@ -320,6 +322,28 @@ def _jacobian(f: sp.Matrix, wrt: list) -> sp.Matrix:
                 raise ValueError(f"cannot differentiate {f.T} exactly: the Jacobian has unevaluated derivatives")
             jac[i, column[s]] = d.xreplace(back)
     return jac
+
+
+def dependencies(exprs, dx: sp.Matrix, du: sp.Matrix, states, inputs, parameters) -> tuple[tuple[Dependency, ...], ...]:
+    """Each expression's dependencies on ``states`` and ``inputs``: structural (the symbol appears in it;
+    a discontinuous sign(e) depends on e although its derivative is 0 almost everywhere), of the kind its
+    Jacobian entry (``dx``, ``du``) shows (a zero entry: "dependent")."""
+    params = set(parameters)
+    rows = []
+    for i, expr in enumerate(exprs):
+        free_here = expr.free_symbols
+        deps = []
+        for known, matrix, symbols in (("state", dx, states), ("input", du, inputs)):
+            for j, symbol in enumerate(symbols):
+                if symbol not in free_here:
+                    continue
+                entry = matrix[i, j]
+                free = entry.free_symbols
+                kind = ("dependent" if entry == 0 else "constant" if not free else
+                        "tunable" if free <= params else "dependent")
+                deps.append(Dependency(known, j, kind))
+        rows.append(tuple(deps))
+    return tuple(rows)
 
 
 class SymbolicPlant:
@@ -589,43 +613,24 @@ class SymbolicPlant:
             else:
                 of = sp.Matrix(self.output_expressions) if self.output_expressions else sp.zeros(0, 1)
             wrt = list(self.state_symbols) if name[3] == "x" else list(self.input_symbols)
-            self._cache[key] = _jacobian(of, wrt)
+            self._cache[key] = exact_jacobian(of, wrt)
         return self._cache[key]
 
     def jacobian_expressions(self) -> dict[str, sp.Matrix]:
         """Exact Jacobians {'dfdx', 'dfdu', 'dgdx', 'dgdu'} as sympy matrices (f: derivatives or updates)."""
         return {name: self.jacobian(name) for name in _JACOBIANS}
 
-    def _dependencies(self, exprs, dx: sp.Matrix, du: sp.Matrix) -> tuple[tuple[Dependency, ...], ...]:
-        """Each expression's dependencies: structural (the symbol appears in it; a discontinuous
-        sign(e) depends on e although its derivative is 0 almost everywhere), of the kind its
-        Jacobian entry shows (a zero entry: "dependent")."""
-        params = set(self.parameter_symbols)
-        rows = []
-        for i, expr in enumerate(exprs):
-            free_here = expr.free_symbols
-            deps = []
-            for known, matrix, symbols in (("state", dx, self.state_symbols), ("input", du, self.input_symbols)):
-                for j, symbol in enumerate(symbols):
-                    if symbol not in free_here:
-                        continue
-                    entry = matrix[i, j]
-                    free = entry.free_symbols
-                    kind = ("dependent" if entry == 0 else "constant" if not free else
-                            "tunable" if free <= params else "dependent")
-                    deps.append(Dependency(known, j, kind))
-            rows.append(tuple(deps))
-        return tuple(rows)
-
     @property
     def derivative_dependencies(self) -> tuple[tuple[Dependency, ...], ...]:
         """For each state derivative (or update), the states and inputs it depends on."""
-        return self._dependencies(self.evolution_expressions, self.jacobian("dfdx"), self.jacobian("dfdu"))
+        return dependencies(self.evolution_expressions, self.jacobian("dfdx"), self.jacobian("dfdu"),
+                            self.state_symbols, self.input_symbols, self.parameter_symbols)
 
     @property
     def output_dependencies(self) -> tuple[tuple[Dependency, ...], ...]:
         """For each scalar output, the states and inputs it depends on."""
-        return self._dependencies(self.output_expressions, self.jacobian("dgdx"), self.jacobian("dgdu"))
+        return dependencies(self.output_expressions, self.jacobian("dgdx"), self.jacobian("dgdu"),
+                            self.state_symbols, self.input_symbols, self.parameter_symbols)
 
     @property
     def feedthrough(self) -> dict[str, tuple[str, ...]]:
