@@ -146,6 +146,13 @@ class Diagram(Block):
         self.exposed_outputs[name] = (b, p.name)
         self.set_ports(outputs=[*self.outputs, Port(name, p.size, p.unit, description or p.description)])
 
+    def as_system(self, name: str | None = None):
+        """This diagram's equations as one :class:`~blocks.symbolic.SymbolicSystem` (what
+        :func:`fmus.export_fmu` exports): see :mod:`diagrams.compose`."""
+        from .compose import compose
+
+        return compose(self, flatten(self), name)
+
     # -- reading ---------------------------------------------------------------
     def __str__(self) -> str:
         flat = flatten(self)

@@ -1,12 +1,14 @@
-"""Command line: list the exportable plants and export one as an FMU.
+"""Command line: list what can be exported and export it as an FMU.
 
     python -m fmus list
-    python -m fmus export NAME [--fmi 2.0|3.0] [--interfaces cs,me] [--out FILE.fmu] [--source-only]
+    python -m fmus export TARGET [--fmi 2.0|3.0] [--interfaces cs,me] [--out FILE.fmu] [--name ID] [--source-only]
 
-Errors print one line ``error: ...`` on stderr. Exit status 2: bad arguments (an unknown command
-or option, a missing NAME, an unknown plant, FMI version or interface), nothing done; status 1: the
-export failed (the output folder does not exist, the binary could not be built, an
-FMU failed).
+TARGET is a name of ``python -m fmus list`` (the plants, the thesis' controllers, a closed loop per
+chapter: :mod:`fmus.export.registry`) or ``module:function`` returning a symbolic model, a block with
+equations or a diagram of them. Errors print one line ``error: ...`` on stderr. Exit status 2: bad
+arguments (an unknown command or option, a missing or unknown TARGET, FMI version or interface),
+nothing done; status 1: the export failed (the target cannot be exported, the output folder does
+not exist, the binary could not be built).
 """
 
 from __future__ import annotations
@@ -25,15 +27,17 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="python -m fmus", description="Export the thesis plants as FMUs.")
+    parser = _Parser(prog="python -m fmus", description="Export plants, controllers and closed loops as FMUs.")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    commands.add_parser("list", help="list the exportable plants")
-    export = commands.add_parser("export", help="export a plant as an FMU")
-    export.add_argument("name", metavar="NAME", help="plant name (see `python -m fmus list`)")
+    commands.add_parser("list", help="list the registered exportables")
+    export = commands.add_parser("export", help="export a model, block or diagram as an FMU")
+    export.add_argument("name", metavar="TARGET", help="a name of `python -m fmus list`, or module:function")
     export.add_argument("--fmi", default="2.0", metavar="VERSION", help="FMI version: 2.0 or 3.0 (default 2.0)")
     export.add_argument("--interfaces", default="cs,me", metavar="LIST",
                         help="comma-separated interfaces: cs (Co-Simulation), me (Model Exchange); default cs,me")
-    export.add_argument("--out", default=None, metavar="FILE", help="output file (default NAME.fmu)")
+    export.add_argument("--out", default=None, metavar="FILE", help="output file (default ID.fmu)")
+    export.add_argument("--name", dest="name_opt", default=None, metavar="ID",
+                        help="model identifier (a C identifier; default the target's name with _ for . and :)")
     export.add_argument("--source-only", action="store_true", help="do not build the binary for this platform")
     return parser
 
@@ -46,26 +50,28 @@ def _error(message) -> int:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = _parser()
     args = parser.parse_args(argv)
-    from blocks.robots.models import PLANTS
-
     from fmus.export import FMUBuildError
+    from fmus.export.registry import EXPORTABLES, identifier, load
 
     if args.command == "list":
-        for name in sorted(PLANTS):
-            print(f"{name}\t{PLANTS[name]().description}")
+        width = max(map(len, EXPORTABLES))
+        for name, (_, line) in EXPORTABLES.items():
+            print(f"{name:<{width}}  {line}")
         return 0
     from fmus.export import export_fmu
-    from fmus.export.fmu import resolve_interfaces, resolve_plant, resolve_version
+    from fmus.export.fmu import resolve_interfaces, resolve_version
 
     try:
-        plant = resolve_plant(args.name)
         version, interfaces = resolve_version(args.fmi), resolve_interfaces(args.interfaces)
+        target = load(args.name)
     except ValueError as error:
         parser.error(str(error))  # exit status 2
-    out = args.out or f"{args.name}.fmu"
+    name = args.name_opt or identifier(args.name.rpartition(":")[2] if ":" in args.name else args.name)
+    out = args.out or f"{name}.fmu"
     logging.basicConfig(level=logging.INFO, format="%(message)s", stream=sys.stderr)  # what it builds, as it builds
     try:
-        path = export_fmu(plant, out, fmi_version=version, interfaces=interfaces, binary=not args.source_only)
+        path = export_fmu(target, out, fmi_version=version, interfaces=interfaces, binary=not args.source_only,
+                          name=name)
     except (ValueError, FMUBuildError, OSError) as error:
         return _error(error)
     print(path)

@@ -56,6 +56,7 @@ __all__ = [
     "NumericPlant",
     "dependencies",
     "exact_jacobian",
+    "chain_jacobian",
 ]
 
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
@@ -316,11 +317,65 @@ def exact_jacobian(f: sp.Matrix, wrt: list) -> sp.Matrix:
         for s in sorted(row.free_symbols & column.keys(), key=column.get):
             d = row_real.diff(real.get(s, s))
             d = d.replace(lambda e: isinstance(e, sp.DiracDelta), lambda e: sp.S.Zero)
+            # sympy leaves d sign(a)/ds unevaluated where it cannot prove a real (a Piecewise inside): 0 a.e.
+            d = d.replace(lambda e: isinstance(e, sp.Derivative) and isinstance(e.expr, sp.sign), lambda e: sp.S.Zero)
             d = d.replace(lambda e: isinstance(e, sp.Heaviside),
                           lambda e: sp.Piecewise((sp.S.One, e.args[0] > 0), (sp.S.Zero, True)))
             if d.has(sp.Derivative, sp.Subs):
-                raise ValueError(f"cannot differentiate {f.T} exactly: the Jacobian has unevaluated derivatives")
+                found = next(iter(d.atoms(sp.Derivative, sp.Subs)))
+                raise ValueError(f"cannot differentiate row {i} with respect to {s} exactly: the derivative "
+                                 f"keeps {str(found)[:200]}")
             jac[i, column[s]] = d.xreplace(back)
+    return jac
+
+
+def _partial(expr, s, real: dict, back: dict):
+    """d expr / d s with every symbol real and the non-smooth derivatives taken almost everywhere."""
+    d = expr.xreplace(real).diff(real.get(s, s))
+    d = d.replace(lambda e: isinstance(e, sp.DiracDelta), lambda e: sp.S.Zero)
+    d = d.replace(lambda e: isinstance(e, sp.Derivative) and isinstance(e.expr, sp.sign), lambda e: sp.S.Zero)
+    d = d.replace(lambda e: isinstance(e, sp.Heaviside),
+                  lambda e: sp.Piecewise((sp.S.One, e.args[0] > 0), (sp.S.Zero, True)))
+    if d.has(sp.Derivative, sp.Subs):
+        found = next(iter(d.atoms(sp.Derivative, sp.Subs)))
+        raise ValueError(f"cannot differentiate with respect to {s} exactly: the derivative keeps {str(found)[:200]}")
+    return d.xreplace(back)
+
+
+def chain_jacobian(f: sp.Matrix, wrt: list) -> sp.Matrix:
+    """:func:`exact_jacobian` for large expressions (a composed diagram's): forward differentiation
+    through the common subexpressions of ``f`` (``sympy.cse``), so each partial derivative is taken of
+    one small expression and the chain rule shares the rest."""
+    if not wrt or not f.rows:
+        return sp.zeros(f.rows, len(wrt))
+    symbols = set().union(*(e.free_symbols for e in f)) | set(wrt)
+    real = {s: sp.Dummy(s.name, real=True) for s in symbols if not s.is_real}
+    back = {v: k for k, v in real.items()}
+    column = {s: j for j, s in enumerate(wrt)}
+    replacements, reduced = sp.cse(list(f), symbols=sp.numbered_symbols("w", cls=sp.Dummy, real=True))
+    full: dict = {}
+    grads: dict = {}
+
+    def gradient(expr) -> dict:
+        out: dict = {}
+        for s in expr.free_symbols:
+            if s not in column and s not in grads:
+                continue
+            d = _partial(expr, s, real, back).xreplace(full)
+            if d == 0:
+                continue
+            pairs = ((column[s], d),) if s in column else ((j, d * g) for j, g in grads[s].items())
+            for j, term in pairs:
+                out[j] = out.get(j, sp.S.Zero) + term
+        return out
+
+    for w, expr in replacements:
+        grads[w] = gradient(expr)
+        full[w] = expr.xreplace(full)
+    jac = sp.zeros(f.rows, len(wrt))
+    for i, expr in enumerate(reduced):
+        for j, d in gradient(expr).items():
+            jac[i, j] = d
     return jac
 
 

@@ -30,7 +30,7 @@ from typing import Mapping, Sequence
 import sympy as sp
 
 from .plant import (Constraint, Input, Output, State, SymbolicParameter, SymbolicPlant, _flatten_ports,
-                    dependencies, exact_jacobian)
+                    chain_jacobian, dependencies)
 
 __all__ = ["SymbolicSystem"]
 
@@ -149,7 +149,7 @@ class SymbolicSystem:
             exprs = self.derivative_expressions if name[1] == "f" else self.output_expressions
             of = sp.Matrix(exprs) if exprs else sp.zeros(0, 1)
             wrt = list(self.state_symbols if name[3] == "x" else self.input_symbols)
-            self._cache[name] = exact_jacobian(of, wrt)
+            self._cache[name] = chain_jacobian(of, wrt)
         return self._cache[name]
 
     def jacobian_expressions(self) -> dict[str, sp.Matrix]:

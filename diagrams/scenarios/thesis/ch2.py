@@ -128,16 +128,23 @@ def plant_mass_inertia(p: dict) -> tuple:
     return p["m"] * float(f[0]), p["I"] * float(f[1])
 
 
+def follower_controller(p: dict, variant: str, L_d: float, psi_d: float, theta_d0: float) -> tuple:
+    """A follower's controller: its FormationError (2.6)-(2.15) and its torque law (2.31) of ``variant``."""
+    form = FormationError(L_d=L_d, psi_d=psi_d, k1=p["k1"], k2=p["k2"], k3=p["k3"], d=p["d"],
+                          d_leader=p["d_leader"], theta_d0=theta_d0)
+    law = torque_law(variant, K=p["K"], lam=p["lam"], boundary_layer=p["boundary_layer"],
+                     fuzzy_s_max=p["fuzzy_s_max"], fuzzy_peak=p["fuzzy_peak"], m=p["m"], I=p["I"], R=p["R"],
+                     r=p["r"], d=p["d"], s_fast=p["s_fast"],
+                     **({"alpha": p["alpha_ffoism"]} if variant == "FFOISM" else {}))
+    return form, law
+
+
 def follower_subsystem(d: Diagram, prefix: str, p: dict, variant: str, L_d: float, psi_d: float,
                        q0, leader: str, leader_dU: str) -> None:
     """Add follower ``prefix``'s blocks (formation, torque law, plant, disturbances) to ``d``."""
-    form = d.add(f"{prefix}form", FormationError(L_d=L_d, psi_d=psi_d, k1=p["k1"], k2=p["k2"], k3=p["k3"],
-                                                  d=p["d"], d_leader=p["d_leader"], theta_d0=q0[2]))
-    law = d.add(f"{prefix}ctrl", torque_law(variant, K=p["K"], lam=p["lam"], boundary_layer=p["boundary_layer"],
-                                             fuzzy_s_max=p["fuzzy_s_max"], fuzzy_peak=p["fuzzy_peak"],
-                                             m=p["m"], I=p["I"], R=p["R"], r=p["r"], d=p["d"],
-                                             s_fast=p["s_fast"], **({"alpha": p["alpha_ffoism"]}
-                                                                     if variant == "FFOISM" else {})))
+    form, law = follower_controller(p, variant, L_d, psi_d, q0[2])
+    d.add(f"{prefix}form", form)
+    d.add(f"{prefix}ctrl", law)
     mass, inertia = plant_mass_inertia(p)
     plant = d.add(f"{prefix}robot", PlantBlock(differential_drive(m=mass, I=inertia, R=p["R"], r=p["r"], d=p["d"],
                                                                   disturbance=p["disturbance"]),
@@ -156,7 +163,6 @@ def follower_subsystem(d: Diagram, prefix: str, p: dict, variant: str, L_d: floa
     d.connect(f"{prefix}ctrl.tau", f"{prefix}robot.tau")
     d.connect(f"{prefix}taud.tau_d", f"{prefix}robot.tau_d")
     d.connect(f"{prefix}dH.Delta_H", f"{prefix}robot.Delta_H", check_units=False)
-    del form, law
 
 
 def build_comparison(p: dict, variant: str) -> Diagram:

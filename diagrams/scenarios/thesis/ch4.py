@@ -42,7 +42,7 @@ from ...plots import draw_robot, figure, save
 from ..parameters import Param
 from ..registry import Scenario, register
 
-__all__ = ["formation_diagram", "error_series", "variant_metrics", "TABLE_4_1"]
+__all__ = ["formation_diagram", "build_variant", "make_controller", "error_series", "variant_metrics", "TABLE_4_1"]
 
 INDEX_NAMES = ("MSE", "ISE", "ITSE", "IAE", "ITAE")
 
@@ -77,7 +77,7 @@ _COMMON = dict(
 # ------------------------------------------------------------------ diagrams
 
 
-def _controller(kind, p, L_d, psi_d, use_dU, limited):
+def make_controller(kind, p, L_d, psi_d, use_dU, limited):
     kw = dict(use_dU=use_dU, C=p["C"], q_s=p["q_s"], eps=p["eps"], relinearise=p["relinearise"],
               discretisation=p["discretisation"])
     u_max = tuple(p["u_max"]) if limited else None
@@ -112,21 +112,23 @@ def _sim(p):
 
 def _build_eight(p):
     leader = FigureEight(p["a"], p["b"], p["period"])
-    ctrl = _controller("DPSM", p, p["L_d"], p["psi_d"], True, p["limits"])
+    ctrl = make_controller("DPSM", p, p["L_d"], p["psi_d"], True, p["limits"])
     d = formation_diagram(leader, ctrl, p["q_f0"], p["disturbance_amplitude"],
                           p["disturbance_frequency"], "4.4.1 figure-eight DPSM")
     return {"DPSM": (d, _sim(p))}
 
 
+def build_variant(p, kind) -> Diagram:
+    """Section 4.4.2's closed loop with controller ``kind`` ("DSM" or "DPSM")."""
+    leader = Circle(p["radius"], p["circle_omega"], p["center"], p["phase"])
+    limited = p["dpsm_limits"] if kind == "DPSM" else p["dsm_limits"]
+    ctrl = make_controller(kind, p, p["L_d"], p["psi_d"], False, limited)
+    return formation_diagram(leader, ctrl, p["q_f0"], p["disturbance_amplitude"], p["disturbance_frequency"],
+                             f"4.4.2 circle {kind}")
+
+
 def _build_comparison(p):
-    out = {}
-    for kind in p["variants"]:
-        leader = Circle(p["radius"], p["circle_omega"], p["center"], p["phase"])
-        limited = p["dpsm_limits"] if kind == "DPSM" else p["dsm_limits"]
-        ctrl = _controller(kind, p, p["L_d"], p["psi_d"], False, limited)
-        out[kind] = (formation_diagram(leader, ctrl, p["q_f0"], p["disturbance_amplitude"],
-                                       p["disturbance_frequency"], f"4.4.2 circle {kind}"), _sim(p))
-    return out
+    return {kind: (build_variant(p, kind), _sim(p)) for kind in p["variants"]}
 
 
 # ------------------------------------------------------------------- metrics

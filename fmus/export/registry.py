@@ -1,0 +1,57 @@
+"""The names ``python -m fmus export`` knows: the robot plants, the thesis' controllers and one closed
+loop per chapter, each as ``module:function`` (imported only when exported, so listing imports nothing).
+
+A target that is not a registered name may be written ``module:function`` itself: the function is
+called without arguments and must return something :func:`fmus.export_fmu` takes (a
+``SymbolicSystem``, a ``SymbolicPlant``, a block with equations, or a diagram of them).
+"""
+
+from __future__ import annotations
+
+import importlib
+import re
+
+__all__ = ["EXPORTABLES", "load", "identifier"]
+
+#: name -> (module:function, one line)
+EXPORTABLES = {
+    "unicycle": ("blocks.robots.models:unicycle", "kinematic unicycle (2.1)-(2.2), (4.3)"),
+    "differential_drive": ("blocks.robots.models:differential_drive",
+                           "differential-drive robot, kinematics and dynamics (2.1)-(2.5)"),
+    "dynamic_robot": ("blocks.robots.models:dynamic_robot", "chapter 3's dynamic robot (3.2)-(3.4)"),
+    "thesis.ch2.ffoism_follower": ("diagrams.scenarios.thesis.exportables:ch2_ffoism_follower",
+                                   "FFOISM follower controller: FormationError (2.6)-(2.15) and torque law (2.31), (2.39)"),
+    "thesis.ch2.closed_loop": ("diagrams.scenarios.thesis.exportables:ch2_closed_loop",
+                               "2.5.2's closed loop with FFOISM: leader, controller, robot, disturbances (2.40)-(2.41)"),
+    "thesis.ch3.closed_loop": ("diagrams.scenarios.thesis.exportables:ch3_closed_loop",
+                               "3.5's hexagon with DSMC (3.19)-(3.21) at 1 ms, five dynamic robots, no uncertainty"),
+    "thesis.ch4.dsm_controller": ("diagrams.scenarios.thesis.exportables:ch4_dsm_controller",
+                                  "discrete sliding-mode formation controller DSM (4.17), T = 0.1 s"),
+    "thesis.ch4.closed_loop": ("diagrams.scenarios.thesis.exportables:ch4_closed_loop",
+                               "4.4.2's circle with DSM, disturbance (4.28) and the unicycle follower (4.3)"),
+}
+
+_TARGET = re.compile(r"[A-Za-z_][\w.]*:[A-Za-z_]\w*\Z")
+
+
+def identifier(name: str) -> str:
+    """The default model identifier of a registered name: ``thesis.ch2.closed_loop`` -> ``thesis_ch2_closed_loop``."""
+    return re.sub(r"\W", "_", name)
+
+
+def load(target: str):
+    """What ``target`` (a registered name or ``module:function``) builds; ValueError if it is neither
+    or cannot be imported."""
+    spec = EXPORTABLES[target][0] if target in EXPORTABLES else target
+    if not _TARGET.match(spec):
+        raise ValueError(f"unknown export target {target!r}: give a registered name ({', '.join(EXPORTABLES)}) "
+                         "or module:function")
+    module_name, _, function = spec.partition(":")
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError as error:
+        raise ValueError(f"export target {target!r}: cannot import {module_name}: {error}") from None
+    maker = getattr(module, function, None)
+    if not callable(maker):
+        raise ValueError(f"export target {target!r}: {module_name} has no function {function!r}")
+    return maker()
