@@ -43,19 +43,20 @@ import math
 import shutil
 import sys
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
 import pytest
 
-__all__ = ["libcosim", "ecos", "run_in_fmpy", "run_in_libcosim", "run_in_ecos", "run_in_this_master", "RUNNERS"]
+__all__ = ["libcosim", "ecos", "real_samples", "run_in_fmpy", "run_in_libcosim", "run_in_ecos", "run_in_this_master", "RUNNERS"]
 
 Inputs = Mapping[str, Callable[[float], float]]
 
 
 def libcosim():
-    """The libcosimpy module namespace (a dict of the classes used here), its log quieted to errors; skips if
-    libcosimpy cannot be imported."""
+    """libcosimpy's classes used here (``.CosimExecution``, ``.CosimObserver``, ...), ``.last_error()`` and
+    ``.get_real_samples`` (the C function), its log quieted to errors; skips if libcosimpy cannot be imported."""
     try:
         from libcosimpy import _internal
         from libcosimpy.CosimEnums import CosimVariableType
@@ -67,9 +68,9 @@ def libcosim():
     except Exception as exc:  # noqa: BLE001 - any import failure is a reason to skip
         pytest.skip(f"libcosimpy cannot be imported: {exc}")
     log_output_level(CosimLogLevel.ERROR)
-    return dict(CosimExecution=CosimExecution, CosimObserver=CosimObserver, CosimManipulator=CosimManipulator,
+    return SimpleNamespace(CosimExecution=CosimExecution, CosimObserver=CosimObserver, CosimManipulator=CosimManipulator,
                 CosimLocalSlave=CosimLocalSlave, CosimVariableType=CosimVariableType,
-                last_error=_internal.get_last_error_message, real_samples=_real_samples_function(_internal))
+                last_error=_internal.get_last_error_message, get_real_samples=_real_samples_function(_internal))
 
 
 def _real_samples_function(internal):
@@ -168,35 +169,35 @@ def run_in_libcosim(fmu_path, inputs: Inputs, outputs: Sequence[str], step: floa
     step_ns = round(step * 1e9)
     if not math.isclose(step_ns, step * 1e9, rel_tol=1e-12):
         raise ValueError(f"libcosim steps in whole nanoseconds; step = {step} s is not one")
-    slave = lc["CosimLocalSlave"](fmu_path=str(fmu_path), instance_name="fmu")
+    slave = lc.CosimLocalSlave(fmu_path=str(fmu_path), instance_name="fmu")
     if not slave.ptr():
-        message = lc["last_error"]()
+        message = lc.last_error()
         if "Unsupported" in message:
             pytest.skip(f"libcosim does not load {Path(fmu_path).name}: {message}")
         raise RuntimeError(f"libcosim cannot load {Path(fmu_path).name}: {message}")
-    ex = lc["CosimExecution"].from_step_size(step_ns)
+    ex = lc.CosimExecution.from_step_size(step_ns)
     index = ex.add_local_slave(slave)
     vr = {v.name.decode(): v.reference for v in ex.slave_variables(index)}
     _check_names("inputs", fmu_path, vr, inputs)
     _check_names("outputs", fmu_path, vr, outputs)
     _check_names("start values", fmu_path, vr, start_values or {})
     for name, value in _initial(inputs, start_values).items():
-        assert ex.real_initial_value(index, vr[name], value), (name, lc["last_error"]())
-    override = lc["CosimManipulator"].create_override()
+        assert ex.real_initial_value(index, vr[name], value), (name, lc.last_error())
+    override = lc.CosimManipulator.create_override()
     ex.add_manipulator(override)
-    series = lc["CosimObserver"].create_time_series(buffer_size=len(times) + 1)
+    series = lc.CosimObserver.create_time_series(buffer_size=len(times) + 1)
     ex.add_observer(series)
     in_names, in_refs, out_refs = list(inputs), [vr[n] for n in inputs], [vr[n] for n in outputs]
     for ref in out_refs:
-        series.start_time_series(index, ref, lc["CosimVariableType"].REAL)
+        series.start_time_series(index, ref, lc.CosimVariableType.REAL)
     for t in times[:-1]:
         if in_refs:
             assert override.slave_real_values(index, in_refs, [float(inputs[n](t)) for n in in_names])
         if not ex.step():
-            raise RuntimeError(f"libcosim: the step at t = {t} failed: {lc['last_error']()}")
+            raise RuntimeError(f"libcosim: the step at t = {t} failed: {lc.last_error()}")
     got = {}
     for name, ref in zip(outputs, out_refs):
-        steps, stamps, values = _real_samples(lc, series, index, ref, len(times))
+        steps, stamps, values = real_samples(lc, series, index, ref, len(times))
         assert steps.tolist() == list(range(len(times))), steps
         assert np.array_equal(stamps, np.arange(len(times)) * step_ns), stamps
         got[name] = values
@@ -205,16 +206,17 @@ def run_in_libcosim(fmu_path, inputs: Inputs, outputs: Sequence[str], step: floa
     return times, got
 
 
-def _real_samples(lc, series, index: int, ref: int, count: int):
-    """(step numbers, time stamps in ns, values) of the time series observer's first ``count`` samples of one Real.
+def real_samples(lc, series, index: int, ref: int, count: int):
+    """(step numbers, time stamps in ns, values) of a libcosim time-series observer's first ``count`` samples of
+    one Real variable (``lc``: what :func:`libcosim` returns).
 
     libcosimpy's own ``time_series_real_samples`` trims its arrays by counting the step numbers equal to 0, so it
     drops one sample (the last) whenever the series starts at step 0; this reads the C function directly and
     trusts the count it returns."""
     values, steps, stamps = (ctypes.c_double * count)(), (ctypes.c_int64 * count)(), (ctypes.c_int64 * count)()
-    n = lc["real_samples"](series.ptr(), index, ref, 0, count, values, steps, stamps)
+    n = lc.get_real_samples(series.ptr(), index, ref, 0, count, values, steps, stamps)
     if n != count:
-        raise RuntimeError(f"libcosim's time series gave {n} samples of {count}: {lc['last_error']()}")
+        raise RuntimeError(f"libcosim's time series gave {n} samples of {count}: {lc.last_error()}")
     return np.array(steps[:]), np.array(stamps[:]), np.array(values[:])
 
 

@@ -7,10 +7,6 @@ master re-reads a feedthrough output (the pendulum's power = tau omega) once its
 power-driven cart differs by 2.5e-4 over 1 s (measured). Each test skips, with the reason, where its
 package cannot be imported."""
 
-import ctypes
-import glob
-import sys
-
 import numpy as np
 import pytest
 
@@ -19,30 +15,10 @@ from diagrams import Diagram, simulate
 from diagrams.ssp import export_ssp, load_ssp
 from fmus import FmuBlock
 from tests.example_plants import mass
+from tests.real_masters import ecos, libcosim, real_samples
 
 T_END, DT, N = 1.0, 0.01, 100
 SIGNALS = (("pend", "angle"), ("ctrl", "x"), ("cart", "x"))  # (component, variable)
-
-
-def _libcosim():
-    try:
-        from libcosimpy.CosimExecution import CosimExecution
-        from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
-        from libcosimpy.CosimObserver import CosimObserver
-    except Exception as exc:  # noqa: BLE001 - any import failure is a reason to skip
-        pytest.skip(f"libcosimpy cannot be imported: {exc}")
-    log_output_level(CosimLogLevel.ERROR)
-    return CosimExecution, CosimObserver
-
-
-def _ecos():
-    try:
-        for lib in glob.glob(f"{sys.prefix}/lib/libtbb.so.12"):  # the tbb package's; Ecos links against it
-            ctypes.CDLL(lib, mode=ctypes.RTLD_GLOBAL)
-        from ecospy import EcosSimulation
-    except Exception as exc:  # noqa: BLE001
-        pytest.skip(f"ecospy cannot be imported: {exc}")
-    return EcosSimulation
 
 
 @pytest.fixture(scope="module")
@@ -65,31 +41,28 @@ def system(ssp_fmus, tmp_path_factory):
 
 
 def test_libcosim_runs_the_exported_ssp_as_this_master_does(system):
-    CosimExecution, CosimObserver = _libcosim()
+    lc = libcosim()
     path, ours = system
-    ex = CosimExecution.from_ssp_file(str(path))  # the step from the osp:FixedStepAlgorithm annotation
-    obs = CosimObserver.create_time_series(buffer_size=N + 10)
+    ex = lc.CosimExecution.from_ssp_file(str(path))  # the step from the osp:FixedStepAlgorithm annotation
+    obs = lc.CosimObserver.create_time_series(buffer_size=N + 10)
     ex.add_observer(obs)
     index = {s.name.decode(): s.index for s in ex.slave_infos()}
     refs = {(comp, var): next(v.reference for v in ex.slave_variables(index[comp]) if v.name.decode() == var)
             for comp, var in SIGNALS}
-    from libcosimpy.CosimEnums import CosimVariableType
-
     for (comp, var), vr in refs.items():
-        obs.start_time_series(index[comp], vr, CosimVariableType.REAL)
+        obs.start_time_series(index[comp], vr, lc.CosimVariableType.REAL)
     assert ex.simulate_until(int(round(T_END * 1e9)))
     for (comp, var), vr in refs.items():
-        times, _, values = obs.time_series_real_samples(index[comp], vr, from_step=0, sample_count=N + 5)
-        k = np.rint(np.asarray(times) / (DT * 1e9)).astype(int)
-        # libcosim's observer samples each variable as a step begins: t = 0, dt, ..., t_end - dt
-        assert k.tolist() == list(range(N)), (comp, var)
-        assert np.max(np.abs(np.asarray(values) - ours[(comp, var)][k])) < 1e-9, (comp, var)
+        # the observer samples after initialization (step 0) and after each step: t = 0, dt, ..., t_end
+        steps, times, values = real_samples(lc, obs, index[comp], vr, N + 1)
+        assert steps.tolist() == list(range(N + 1)), (comp, var)
+        assert np.array_equal(np.rint(times / (DT * 1e9)).astype(int), steps), (comp, var)
+        assert np.max(np.abs(values - ours[(comp, var)])) < 1e-9, (comp, var)
 
 
 def test_ecos_runs_the_exported_ssp_as_this_master_does(system):
-    EcosSimulation = _ecos()
     path, ours = system
-    sim = EcosSimulation(ssp_path=str(path), step_size=DT)
+    sim = ecos().EcosSimulation(ssp_path=str(path), step_size=DT)
     try:
         sim.init(parameter_set="parameters")  # Ecos applies a parameter set only when asked by name
         got = {key: [sim.get_real(f"{key[0]}::{key[1]}")] for key in SIGNALS}
