@@ -32,7 +32,14 @@ The masters, and how each orders "set inputs / doStep / read outputs" (measured 
   u(t_k-1), as in libcosim.
 
 For outputs without direct feedthrough (the state outputs of the exported plants) all four agree to
-round-off. Each runner skips (``pytest.skip``) with the reason where its package cannot be imported.
+round-off.
+
+What the masters print, harmless: libcosim's FMI Library logs "[error] ... Start attribute is required for
+this causality, variability and initial combination" (twice, at line 18 of an exported FMI 2.0 FMU's
+modelDescription.xml) for the ``time`` variable, causality="independent" with no start, as FMI 2.0 requires;
+Ecos's fmi4c prints "Function "fmi3GetVersion" is not provided by this FMU." and "Loading FMI version 3..."
+for every FMI 3.0 FMU although the binary exports ``fmi3GetVersion`` (fmi4c's placeholder runs before the
+binary's function is bound), and the run is correct. Each runner skips (``pytest.skip``) with the reason where its package cannot be imported.
 """
 
 from __future__ import annotations
