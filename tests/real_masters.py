@@ -262,7 +262,8 @@ def run_in_ecos(fmu_path, inputs: Inputs, outputs: Sequence[str], step: float, t
 
 def run_in_this_master(fmu_path, inputs: Inputs, outputs: Sequence[str], step: float, t_end: float,
                        start_values: Mapping[str, float] | None = None):
-    """This project's master: ``FmuBlock(fmu_path, interface="cs", start=start_values)`` (its ports named as the
+    """This project's master: ``FmuBlock(fmu_path, interface="cs", step_size=step, start=start_values)`` (the
+    communication step the others use, not the FMU's default step; its ports named as the
     FMU's variables) fed by one ``FromArray(..., interpolation="hold", sample_time=step)`` per input (the inputs
     not in ``inputs`` held at their start values by ``Constant`` blocks), run by ``diagrams.simulate`` with
     ``dt = step``."""
@@ -271,7 +272,7 @@ def run_in_this_master(fmu_path, inputs: Inputs, outputs: Sequence[str], step: f
     from fmus import FmuBlock
 
     times = _grid(step, t_end)
-    block = FmuBlock(fmu_path, interface="cs", start=dict(start_values or {}))
+    block = FmuBlock(fmu_path, interface="cs", step_size=step, start=dict(start_values or {}))
     d = Diagram("real_masters")
     d.add("fmu", block)
     for i, (name, f) in enumerate(inputs.items()):

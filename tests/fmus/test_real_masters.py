@@ -100,16 +100,16 @@ def feedthrough(tmp_path_factory):
 
 
 @pytest.mark.parametrize(("master", "version"), [("fmpy", "2.0"), ("fmpy", "3.0"), ("libcosim", "2.0"),
-                                                 ("ecos", "2.0"), ("ecos", "3.0")])
+                                                 ("ecos", "2.0"), ("ecos", "3.0"), ("this", "2.0"), ("this", "3.0")])
 def test_each_masters_order_of_inputs_and_outputs_on_a_feedthrough(feedthrough, master, version):
     """y = u with u(t_k) = k + 1: FMPy's loop reads the outputs at t_k after setting u(t_k), so y_k = u_k;
     libcosim and Ecos read them right after doStep, before u(t_k+1) is set, so y_k = u_k-1 (y_0 = u_0: the
-    inputs at t_0 are set before initialization)."""
+    inputs at t_0 are set before initialization). This master sets u(t_k) before it reads y(t_k), as FMPy's loop."""
     real = "u.real" if version == "2.0" else "u.float64"
     times, got = RUNNERS[master](feedthrough[version], {real: lambda t: round(t / H) + 1.0},
                                  [real.replace("u.", "y.")], H, 5 * H)
     y = got[real.replace("u.", "y.")]
-    expected = [1, 2, 3, 4, 5, 6] if master == "fmpy" else [1, 1, 2, 3, 4, 5]
+    expected = [1, 2, 3, 4, 5, 6] if master in ("fmpy", "this") else [1, 1, 2, 3, 4, 5]
     assert y.tolist() == expected
 
 
