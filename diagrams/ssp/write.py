@@ -4,18 +4,20 @@ parameter sets under ``resources/``) that other co-simulation tools run.
 * every :class:`fmus.FmuBlock` becomes a component with its own FMU file (``resources/<block>.fmu``),
   its ``implementation`` its interface (CoSimulation or ModelExchange), its co-simulation step, where it
   has its own, an ``osp:StepSizeHint`` annotation;
-* every :class:`blocks.symbolic.PlantBlock` is exported with :func:`fmus.export_fmu` (Co-Simulation and
-  Model Exchange in one FMU; ``plants`` chooses the implementation the SSD asks for): the FMU's state
-  start values are the block's ``x0`` and its parameter defaults the block's parameters, so a tool
-  that applies no parameter set still runs the diagram's values; the CS internal RK4 step is ``dt``;
-* any other block is refused by name (``not exportable yet``): what ``fmus.export_fmu`` cannot export;
+* every block with equations (a :class:`~blocks.symbolic.SymbolicBlock`, or a library block whose
+  ``as_symbolic()`` gives them: Gain, Sum, Constant, Unicycle...) is exported with :func:`fmus.export_fmu`
+  (Co-Simulation and Model Exchange in one FMU; ``plants`` chooses the implementation the SSD asks for,
+  discrete blocks included): the FMU's state start values are the block's initial state and its
+  parameter defaults the block's parameters, so a tool that applies no parameter set still runs the
+  diagram's values; the CS internal RK4 step is ``dt``;
+* a block without equations (a Python-only block) is refused by name: it has no FMU export;
 * a subsystem (a :class:`~diagrams.Diagram` inside the diagram) becomes a nested ``ssd:System`` whose
   connectors are its exposed ports;
 * connectors are typed (``ssc:Real`` with the FMU variable's unit, ``ssc:Integer``, ``ssc:Boolean``):
   a vector port maps to the FMU's scalar names (``q[1]``, ``q[2]``...), one connection per element; a
   wire between ports of different units (made with ``check_units=False``) carries the value unchanged,
   so its connection says ``suppressUnitConversion="true"``;
-* parameter values (an FmuBlock's ``parameters=``/``start=``, a PlantBlock's parameters) are one
+* parameter values (an FmuBlock's ``parameters=``/``start=``, an exported block's parameters) are one
   ``resources/<block>.ssv`` parameter set per component, all named ``parameter_set``, bound to the
   component by ``source=`` (libcosim applies the first set of each component; Ecos applies them when
   ``init(parameter_set=<that name>)`` asks);
@@ -52,7 +54,7 @@ _CONNECTOR_TYPES = {"Real": "Real", "Integer": "Integer", "Boolean": "Boolean"}
 @dataclasses.dataclass
 class _Component:
     path: tuple[str, ...]  # block names from the top system down
-    fmu: object  # an FmuBlock (the diagram's own, or one made from the FMU exported for a PlantBlock)
+    fmu: object  # an FmuBlock (the diagram's own, or one made from the FMU exported for a block with equations)
     source: str  # resources/...fmu inside the archive
     file: Path  # the FMU file to copy in
     interface: str
@@ -61,24 +63,12 @@ class _Component:
 
 
 def _refuse(path, block, why: str):
-    raise SspError(f"block {'/'.join(path)!r} ({block.describe()}) is not exportable yet: only FmuBlock and "
-                   f"PlantBlock (a SymbolicPlant's block) go into an SSP; {why}")
-
-
-def _plant_copy(block):
-    """The block's plant with the block's x0 as state starts and its parameters as defaults."""
-    from blocks.symbolic import SymbolicPlant
-
-    plant = block.plant
-    states = [dataclasses.replace(s, start=float(x)) for s, x in zip(plant.states, block.x0)]
-    params = [dataclasses.replace(p, default=float(v)) for p, v in zip(plant.parameters, block.params_values)]
-    return SymbolicPlant(plant.name, plant.description, states, plant.inputs, plant.outputs, params,
-                         plant.derivative_expressions, plant.constraints)
+    raise SspError(f"block {'/'.join(path)!r} ({block.describe()}) cannot go into an SSP: only FmuBlocks and "
+                   f"blocks with equations (as_symbolic()) do; {why}")
 
 
 def _collect(diagram: Diagram, prefix: tuple, plants: str, jobs: list, comps: dict):
-    """Walk the diagram: FmuBlocks now, PlantBlocks as export jobs, anything else refused."""
-    from blocks.symbolic import PlantBlock
+    """Walk the diagram: FmuBlocks now, blocks with equations as export jobs, anything else refused."""
     from fmus.importer.block import FmuBlock
 
     for name, block in diagram.blocks.items():
@@ -96,22 +86,24 @@ def _collect(diagram: Diagram, prefix: tuple, plants: str, jobs: list, comps: di
             own = block.sample_time if block.interface == "cs" else None
             comps[path] = _Component(path, block, "resources/" + "/".join(path) + ".fmu", block.path,
                                      block.interface, values, own)
-        elif isinstance(block, PlantBlock):
+        elif block.as_symbolic() is not None:
             jobs.append((path, block))
         else:
-            _refuse(path, block, f"a {type(block).__name__} has no FMU export")
+            _refuse(path, block, f"a {type(block).__name__} has no equations (it runs in Python only), so no FMU")
 
 
 def _export_plants(jobs, comps, plants, fmi_version, t0, t_end, dt, folder: Path):
+    from blocks.symbolic import SymbolicSystem
     from fmus import FmuBlock, export_fmu
 
     def build(job):
         path, block = job
         target = folder / ("__".join(path) + ".fmu")
-        export_fmu(_plant_copy(block), target, fmi_version, ("cs", "me"), start_time=t0, stop_time=t_end,
+        system = SymbolicSystem.of_block(block)
+        export_fmu(system, target, fmi_version, ("cs", "me"), start_time=t0, stop_time=t_end,
                    step_size=dt, internal_step=dt, work_dir=folder)
         fmu = FmuBlock(target, interface=plants, vectors=True)
-        values = [(p.name, "Real", float(v), p.unit) for p, v in zip(block.plant.parameters, block.params_values)]
+        values = [(p.name, "Real", p.default, p.unit) for p in system.parameters]
         return _Component(path, fmu, "resources/" + "/".join(path) + ".fmu", target, plants, values, None)
 
     with ThreadPoolExecutor(max_workers=min(2, max(1, len(jobs)))) as pool:
@@ -242,7 +234,7 @@ def export_ssp(diagram: Diagram, path, dt: float, t_end: float, t0: float = 0.0,
 
     dt, t_end, t0 : the master step and the default experiment (s); exported plants get ``dt`` as their
         default and internal step.
-    plants : the implementation asked for the exported PlantBlocks: "cs" (Co-Simulation, what libcosim and
+    plants : the implementation asked for the exported blocks: "cs" (Co-Simulation, what libcosim and
         Ecos run) or "me" (Model Exchange: integrated with the rest of the diagram, as the native block is).
     fmi_version : of the exported plants ("2.0" or "3.0"; libcosim runs 2.0 only).
     name : the SSD's and the top system's name (default: the diagram's name, else the file's stem).

@@ -90,8 +90,8 @@ def test_the_written_files_are_valid_against_the_ssp_schemas_and_fmpy_reads_them
 def test_a_block_that_cannot_be_exported_is_refused_by_name(ssp_fmus, tmp_path):
     d = _diagram(ssp_fmus, with_plant=False)
     d.add("ref", Step(0.1))
-    with pytest.raises(SspError, match=r"block 'ref' \(Step 'ref'.*\) is not exportable yet: only FmuBlock and "
-                                       r"PlantBlock .* a Step has no FMU export"):
+    with pytest.raises(SspError, match=r"block 'ref' \(Step 'ref'.*\) cannot go into an SSP: only FmuBlocks and "
+                                       r"blocks with equations .* a Step has no equations \(it runs in Python only\)"):
         export_ssp(d, tmp_path / "x.ssp", dt=DT, t_end=T_END)
     assert not (tmp_path / "x.ssp").exists()
 

@@ -1,0 +1,176 @@
+"""The thesis' registered exportables (fmus/export/registry.py) as FMUs, FMI 2.0 and 3.0, CS and ME.
+
+* every FMU passes ``fmpy.validation``;
+* each closed loop's CS FMU (no inputs, ``rk4_step`` = the scenario's dt) gives, in FMPy, libcosim
+  (FMI 2.0) and Ecos, the diagram's own run in this master at every communication point, to 1e-9;
+* chapter 4's loop, its DSM sampled every 0.1 s, gives the same values at communication steps of
+  0.1, 0.05 and 0.25 s (the hits inside a step subdivide it);
+* the controllers, fed by an input held over each communication step, give the master's block fed by
+  the same held inputs;
+* the ME FMUs through FMPy's CVODE follow the master's run to CVODE's tolerance;
+* chapter 2's comparison with its controller replaced by the controller's own exported ME FMU
+  (``Diagram.replace``) gives the same Table 2.2 indices to 1e-9.
+"""
+
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+from fmpy import read_model_description, simulate_fmu
+from fmpy.validation import validate_fmu
+
+from blocks import FromArray
+from blocks.symbolic import SymbolicSystem
+from diagrams import Diagram, simulate
+from diagrams.scenarios.registry import get
+from diagrams.scenarios.thesis import ch2
+from fmus import FmuBlock, export_fmu
+from fmus.export.registry import EXPORTABLES, identifier, load
+from tests.real_masters import RUNNERS
+
+pytestmark = pytest.mark.slow
+
+DT = 1e-3
+CLOSED_LOOPS = {  # target: (horizon in s, [(exposed output, flat signal in the diagram)])
+    "thesis.ch2.closed_loop": (1.0, [("q", "f1robot.q"), ("e", "f1form.e"), ("tau", "f1ctrl.tau")]),
+    "thesis.ch3.closed_loop": (0.2, [("z", "robots.z"), ("u", "ctrl.u")]),
+    "thesis.ch4.closed_loop": (1.0, [("q", "follower.q"), ("U", "ctrl.U")]),
+}
+THESIS = [name for name in EXPORTABLES if name.startswith("thesis.")]
+
+
+def _system(target):
+    obj = load(target)
+    return obj.as_system(identifier(target)) if hasattr(obj, "as_system") else \
+        SymbolicSystem.of_block(obj, identifier(target))
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    """{(target, version): path} for every thesis target, CS+ME, rk4_step = DT; each system composed once."""
+    folder = tmp_path_factory.mktemp("thesis_fmus")
+    systems = {t: _system(t) for t in THESIS}
+
+    def build(job):
+        target, version = job
+        path = folder / f"{identifier(target)}_{version[0]}.fmu"
+        return job, export_fmu(systems[target], path, version, ("cs", "me"), step_size=DT, internal_step=DT,
+                               stop_time=1.0, work_dir=folder)
+
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        return dict(pool.map(build, [(t, v) for t in THESIS for v in ("2.0", "3.0")]))
+
+
+def _names(path, port_names):
+    md = read_model_description(str(path))
+    outs = [v.name for v in md.modelVariables if v.causality == "output"]
+    return [[n for n in outs if n == p or n.startswith(p + "[")] for p in port_names]
+
+
+@pytest.mark.parametrize("target", THESIS)
+@pytest.mark.parametrize("version", ["2.0", "3.0"])
+def test_every_thesis_fmu_passes_fmpy_validation(built, target, version):
+    assert validate_fmu(str(built[(target, version)])) == []
+
+
+@pytest.fixture(scope="module")
+def native_runs():
+    """The master's own run of each closed loop, by target."""
+    out = {}
+    for target, (horizon, signals) in CLOSED_LOOPS.items():
+        res = simulate(load(target), horizon, DT)
+        out[target] = np.hstack([np.asarray(res[s]) for _, s in signals])
+    return out
+
+
+@pytest.mark.parametrize("target", sorted(CLOSED_LOOPS))
+@pytest.mark.parametrize("master, version", [("fmpy", "2.0"), ("fmpy", "3.0"), ("libcosim", "2.0"),
+                                             ("ecos", "2.0"), ("ecos", "3.0")])
+def test_a_closed_loop_runs_in_each_master_as_in_this_one(built, native_runs, target, master, version):
+    horizon, signals = CLOSED_LOOPS[target]
+    path = built[(target, version)]
+    names = [n for group in _names(path, [o for o, _ in signals]) for n in group]
+    _, got = RUNNERS[master](path, {}, names, DT, horizon)
+    ours = np.column_stack([got[n] for n in names])
+    np.testing.assert_allclose(ours, native_runs[target], rtol=0, atol=1e-9 * (1 + np.abs(ours).max()))
+
+
+@pytest.mark.parametrize("version", ["2.0", "3.0"])
+def test_hits_inside_a_communication_step_subdivide_it(built, native_runs, version):
+    """Chapter 4's DSM at 0.1 s: communication steps of 0.1, 0.05 and 0.25 s agree with the master at the
+    common points 0, 0.5 and 1 s."""
+    path = built[("thesis.ch4.closed_loop", version)]
+    names = [n for group in _names(path, ["q", "U"]) for n in group]
+    reference = native_runs["thesis.ch4.closed_loop"][::500]  # t = 0, 0.5, 1
+    for step in (0.1, 0.05, 0.25):
+        res = simulate_fmu(str(path), fmi_type="CoSimulation", stop_time=1.0, output_interval=step,
+                           output=names)
+        at = [int(round(t / step)) for t in (0.0, 0.5, 1.0)]
+        got = np.column_stack([res[n][at] for n in names])
+        np.testing.assert_allclose(got, reference, rtol=0, atol=1e-9, err_msg=f"step {step}")
+
+
+def _held(times, f):
+    return FromArray(times, [f(t) for t in times], interpolation="hold", sample_time=times[1] - times[0])
+
+
+CONTROLLERS = {  # target: (step, horizon, {input port: function of t})
+    "thesis.ch2.ffoism_follower": (1e-3, 0.5, {
+        "q_l": lambda t: [np.cos(t), np.sin(t), t + np.pi / 2], "U_l": lambda t: [1.0, 1.0],
+        "dU_l": lambda t: [0.0, 0.0], "q": lambda t: [2.5 - 0.2 * t, -0.75 + 0.1 * t, np.pi / 2 + 0.05 * t],
+        "U": lambda t: [0.3 * t, 0.1 * np.sin(t)]}),
+    "thesis.ch4.dsm_controller": (0.05, 1.0, {
+        "q_l": lambda t: [np.cos(0.1 * t), np.sin(0.1 * t), 0.1 * t + np.pi / 2], "U_l": lambda t: [0.5, 0.1],
+        "q_f": lambda t: [1.2 - 0.1 * t, -0.3, np.pi / 2 + 0.02 * t]}),
+}
+
+
+@pytest.mark.parametrize("target", sorted(CONTROLLERS))
+@pytest.mark.parametrize("master, version", [("fmpy", "2.0"), ("fmpy", "3.0"), ("ecos", "3.0")])
+def test_a_controller_fed_by_held_inputs_gives_the_masters_block(built, target, master, version):
+    step, horizon, signals = CONTROLLERS[target]
+    times = np.arange(int(round(horizon / step)) + 1) * step
+    d = Diagram("fed")
+    d.add("ctl", load(target))
+    for port, f in signals.items():
+        d.add(f"in_{port}", _held(times, f))
+        d.connect(f"in_{port}.y", f"ctl.{port}", check_units=False)
+    res = simulate(d, horizon, min(step, DT), log_interval=step)
+    path = built[(target, version)]
+    md = read_model_description(str(path))
+    inputs = {}
+    for port, f in signals.items():
+        for k in range(len(f(0.0))):
+            inputs[f"{port}[{k + 1}]"] = (lambda g, i: (lambda t: g(t)[i]))(f, k)
+    outs = [v.name for v in md.modelVariables if v.causality == "output"]
+    _, got = RUNNERS[master](path, inputs, outs, step, horizon)
+    first_port = outs[0].split("[")[0]
+    ours = np.column_stack([got[n] for n in outs if n.split("[")[0] == first_port])
+    np.testing.assert_allclose(ours, np.asarray(res[f"ctl.{first_port}"]), rtol=0,
+                               atol=1e-9 * (1 + np.abs(ours).max()))
+
+
+@pytest.mark.parametrize("version", ["2.0", "3.0"])
+def test_model_exchange_follows_the_master_to_cvodes_tolerance(built, native_runs, version):
+    path = built[("thesis.ch4.closed_loop", version)]
+    names = [n for group in _names(path, ["q"]) for n in group]
+    res = simulate_fmu(str(path), fmi_type="ModelExchange", stop_time=1.0, output_interval=0.1,
+                       relative_tolerance=1e-8, output=names)
+    keep = [i for i, t in enumerate(res["time"]) if abs(t * 10 - round(t * 10)) < 1e-9]
+    got = np.column_stack([res[n][keep] for n in names])[-1]
+    np.testing.assert_allclose(got, native_runs["thesis.ch4.closed_loop"][-1, :3], rtol=1e-5, atol=1e-6)
+
+
+def test_chapter_2_with_its_controller_as_its_own_fmu_gives_table_2_2(tmp_path):
+    p = get("thesis.ch2.comparison").params({"t_end": 5.0})
+    native = ch2.build_comparison(p, "FFOISM")
+    path = export_fmu(native.blocks["f1ctrl"], tmp_path / "ffoism.fmu", "2.0", ("me",), name="ffoism",
+                      work_dir=tmp_path)
+    swapped = ch2.build_comparison(p, "FFOISM")
+    swapped.replace("f1ctrl", FmuBlock(path, interface="me", vectors=True))
+    a = ch2.follower_metrics(simulate(native, p["t_end"], p["dt"], log_interval=p["log_interval"]))
+    b = ch2.follower_metrics(simulate(swapped, p["t_end"], p["dt"], log_interval=p["log_interval"]))
+    for index in ("IAE", "ITAE"):
+        for axis, value in a[index].items():
+            assert b[index][axis] == pytest.approx(value, rel=1e-9), (index, axis)
+    assert b["TV_tau"] == pytest.approx(a["TV_tau"], rel=1e-9)
