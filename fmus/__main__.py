@@ -55,10 +55,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"{name}\t{PLANTS[name]().description}")
         return 0
     from fmus.export import export_fmu
-    from fmus.export.fmu import resolve_interfaces, resolve_plant, resolve_version
+    from fmus.export.fmu import resolve_interfaces, resolve_model, resolve_version
 
     try:
-        plant = resolve_plant(args.name)
+        plant = resolve_model(args.name)
         version, interfaces = resolve_version(args.fmi), resolve_interfaces(args.interfaces)
     except ValueError as error:
         parser.error(str(error))  # exit status 2

@@ -49,8 +49,8 @@ class ExportCache:
         def build(token, job):
             folder = self.root / token.strip("{}")
             folder.mkdir(parents=True, exist_ok=True)
-            options = {k: v for k, v in job.items() if k != "name"}
-            return token, export_fmu(path=folder / f"{job['name']}.fmu", work_dir=folder, **options)
+            options = {k: v for k, v in job.items() if k not in ("name", "plant")}
+            return token, export_fmu(job["plant"], folder / f"{job['name']}.fmu", work_dir=folder, **options)
 
         with ThreadPoolExecutor(max_workers=self.workers) as pool:
             for token, path in pool.map(lambda item: build(*item), todo.items()):

@@ -1,8 +1,8 @@
-"""The C sources of an exported FMU: the model generated from the plant's sympy expressions and the
+"""The C sources of an exported FMU: the model generated from the system's sympy expressions and the
 static runtime, both rendered from the templates in ``templates/``.
 
-``model.h``/``model.c``: f, g, the exact Jacobian and the parameter checks (``sympy.ccode`` after
-``cse``), the variables' names, units, start values and ranges. ``fmi2.c``/``fmi3.c``: the FMI API of
+``model.h``/``model.c``: f, g, the exact Jacobian, the hit (H and F) and the parameter checks
+(``sympy.ccode`` after ``cse``), the variables' names, units, start values and ranges. ``fmi2.c``/``fmi3.c``: the FMI API of
 either version around the shared runtime (``templates/runtime.c``). The placeholder scheme is described
 in each template's head comment and implemented by :func:`render`.
 """
@@ -15,7 +15,7 @@ from typing import Sequence
 
 import sympy as sp
 
-from blocks.symbolic import SymbolicPlant
+from blocks.symbolic import SymbolicSystem
 from blocks.symbolic.ccode import c_expression, c_statements, render as render_template
 
 from .identity import GENERATION_TOOL, TOKEN_PLACEHOLDER
@@ -54,44 +54,51 @@ def _c_body(exprs: Sequence[sp.Expr], target: str, skip_zeros: bool) -> str:
     return "\n".join(c_statements(exprs, target, skip_zeros))
 
 
-def model_sources(plant: SymbolicPlant, layout: Layout, has_cs: bool, has_me: bool) -> dict[str, str]:
-    """``model.h`` and ``model.c`` of ``plant``: {file name: text}."""
-    nx, nu, ny, npar = plant.n_states, plant.n_inputs, plant.n_outputs, len(plant.parameters)
-    xs = sp.IndexedBase("x", shape=(nx,))
-    us = sp.IndexedBase("u", shape=(max(nu, 1),))
-    ps = sp.IndexedBase("p", shape=(max(npar, 1),))
-    to_c = {s: xs[i] for i, s in enumerate(plant.state_symbols)}
-    to_c.update({s: us[i] for i, s in enumerate(plant.input_symbols)})
-    to_c.update({s: ps[i] for i, s in enumerate(plant.parameter_symbols)})
+def model_sources(system: SymbolicSystem, layout: Layout, has_cs: bool, has_me: bool) -> dict[str, str]:
+    """``model.h`` and ``model.c`` of ``system``: {file name: text}."""
+    nx, nu, ny, npar = system.n_states, system.n_inputs, system.n_outputs, len(system.parameters)
+    nxd, nh = len(system.discrete_states), len(system.held)
+    arrays = {name: sp.IndexedBase(name, shape=(max(n, 1),))
+              for name, n in (("x", nx), ("xd", nxd), ("h", nh), ("u", nu), ("p", npar))}
+    to_c = {}
+    for name, symbols in (("x", system.state_symbols), ("xd", system.discrete_symbols), ("h", system.held_symbols),
+                          ("u", system.input_symbols), ("p", system.parameter_symbols)):
+        to_c.update({s: arrays[name][i] for i, s in enumerate(symbols)})
+    if system.time is not None:
+        to_c[system.time] = sp.Symbol("t", real=True)
 
     def c(exprs):
         return [sp.sympify(e).xreplace(to_c) for e in exprs]
 
-    jac = plant.jacobian_expressions()
+    jac = system.jacobian_expressions()
     n_cols = nx + nu
     top = jac["dfdx"].row_join(jac["dfdu"]) if nu else jac["dfdx"]
     bottom = (jac["dgdx"].row_join(jac["dgdu"]) if nu else jac["dgdx"]) if ny else sp.zeros(0, n_cols)
     full = top.col_join(bottom) if ny else top
-    head = dict(GENERATION_TOOL=GENERATION_TOOL, PLANT=plant.name, DESCRIPTION=plant.description.replace("*/", "* /"))
+    head = dict(GENERATION_TOOL=GENERATION_TOOL, PLANT=system.name, DESCRIPTION=system.description.replace("*/", "* /"))
 
     header = render(
-        "model.h", **head, NAME_STRING=_c_string(plant.name), TOKEN_STRING=_c_string(TOKEN_PLACEHOLDER),
-        HAS_CS=str(int(has_cs)), HAS_ME=str(int(has_me)), NX=str(nx), NU=str(nu), NY=str(ny), NP=str(npar),
+        "model.h", **head, NAME_STRING=_c_string(system.name), TOKEN_STRING=_c_string(TOKEN_PLACEHOLDER),
+        HAS_CS=str(int(has_cs)), HAS_ME=str(int(has_me)), NX=str(nx), NXD=str(nxd), NH=str(nh), NU=str(nu),
+        NY=str(ny), NP=str(npar), HAS_CLOCK=str(int(system.has_clock)),
+        SAMPLE_TIME=_c_double(system.sample_time), OFFSET=_c_double(system.offset),
         STEP_IN_LIST=", rk4_step" if has_cs else "", VR_X=str(layout.vr_x), VR_DX=str(layout.vr_dx),
-        VR_U=str(layout.vr_u), VR_Y=str(layout.vr_y), VR_P=str(layout.vr_p),
+        VR_U=str(layout.vr_u), VR_Y=str(layout.vr_y), VR_P=str(layout.vr_p), VR_X0=str(layout.vr_x0),
+        VR_XD=str(layout.vr_xd), VR_H=str(layout.vr_h),
         VR_STEP_LINE=f"#define VR_STEP {layout.vr_step}" if has_cs else "/* no VR_STEP: Model Exchange only */",
         N_VR=str(layout.n_vr))
 
     checks = []
-    for con in plant.constraints:
+    for con in system.constraints:
         condition = c_expression(con.condition.xreplace(to_c))
-        used = [(i, s) for i, s in enumerate(plant.parameter_symbols) if s in con.condition.free_symbols]
+        used = [(i, s) for i, s in enumerate(system.parameter_symbols) if s in con.condition.free_symbols]
         fmt = ", ".join(f"{s.name}=%.17g" for _, s in used)
-        text = f"plant '{plant.name}': parameters violate {con.text} ({fmt}): {con.message}"
+        text = f"plant '{system.name}': parameters violate {con.text} ({fmt}): {con.message}"
         args = "".join(f", p[{i}]" for i, _ in used)
         checks.append(f"    if (!({condition})) {{\n"
                       f"        snprintf(message, size, {_c_string(text.replace('%', '%%').replace('%%.17g', '%.17g'))}{args});\n"
                       f"        return 1;\n    }}\n")
+    hit_targets = [f"xd_next[{i}]" for i in range(nxd)] + [f"h_next[{i}]" for i in range(nh)]
     source = render(
         "model.c", **head,
         NAMES=",\n    ".join(_c_string(v.name) for v in layout.variables),
@@ -99,8 +106,9 @@ def model_sources(plant: SymbolicPlant, layout: Layout, has_cs: bool, has_me: bo
         STARTS=", ".join(_c_double(v.start) for v in layout.variables),
         MINS=", ".join(_c_double(v.min, "-HUGE_VAL") for v in layout.variables),
         MAXS=", ".join(_c_double(v.max, "HUGE_VAL") for v in layout.variables),
-        DERIVATIVES=_c_body(c(plant.derivative_expressions), "dx", False),
-        OUTPUTS=_c_body(c(plant.output_expressions), "y", False),
+        DERIVATIVES=_c_body(c(system.derivative_expressions), "dx", False),
+        OUTPUTS=_c_body(c(system.output_expressions), "y", False),
         JACOBIAN=_c_body(c(list(full)), "jac", True),
+        HIT="\n".join(c_statements(c(system.update_expressions + system.held_expressions), hit_targets)),
         CHECKS="".join(checks))
     return {"model.h": header, "model.c": source}

@@ -1,17 +1,19 @@
-"""The exported FMU as a whole: the options checked, its files (:func:`fmu_files`) and the archive
-with the platform binary (:func:`export_fmu`)."""
+"""The exported FMU as a whole: what is exported (:func:`resolve_model`), the options checked, its files
+(:func:`fmu_files`) and the archive with the platform binary (:func:`export_fmu`)."""
 
 from __future__ import annotations
 
 import datetime as _dt
+import copy
 import logging
 import math
 import os
+import re
 import tempfile
 from pathlib import Path
-from typing import Iterable
+from typing import Any, Iterable
 
-from blocks.symbolic import SymbolicPlant
+from blocks.symbolic import SymbolicPlant, SymbolicSystem
 
 from .build import build_binary, fmpy_c_code_dir, zip_archive
 from .c_source import RUNTIME_FILES, model_sources, runtime_source
@@ -21,7 +23,7 @@ from .model_description import build_description, model_description
 
 _LOG = logging.getLogger("fmus.export")
 
-__all__ = ["SUPPORTED_VERSIONS", "SUPPORTED_INTERFACES", "fmu_files", "export_fmu", "resolve_plant", "resolve_version",
+__all__ = ["SUPPORTED_VERSIONS", "SUPPORTED_INTERFACES", "fmu_files", "export_fmu", "resolve_model", "resolve_version",
            "resolve_interfaces"]
 
 SUPPORTED_VERSIONS = ("2.0", "3.0")
@@ -33,22 +35,47 @@ _HEADERS = {
 }
 
 
-def resolve_plant(plant: SymbolicPlant | str) -> SymbolicPlant:
-    """The plant itself, or the plant of that name in ``blocks.robots.models.PLANTS`` (ValueError if none)."""
-    if isinstance(plant, SymbolicPlant):
-        if plant.is_discrete or plant.time is not None or not plant.n_states:
-            what = ("discrete states" if plant.is_discrete else "the time t in its equations"
-                    if plant.time is not None else "no continuous states")
-            raise ValueError(f"model '{plant.name}' has {what}: the exporter takes continuous models "
-                             "dx/dt = f(x, u, p), y = g(x, u, p) only")
-        return plant
-    if isinstance(plant, str):
+_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+
+
+def resolve_model(obj: Any, name: str | None = None) -> SymbolicSystem:
+    """What an FMU is exported from, as a :class:`~blocks.symbolic.SymbolicSystem`:
+
+    * a SymbolicSystem itself;
+    * a SymbolicPlant (its parameter defaults and state starts: ``SymbolicSystem.of_plant``);
+    * an object with an ``as_system(name=None)`` method (a Diagram): what it gives;
+    * a block that gives its equations (``as_symbolic()``): ``SymbolicSystem.of_block``, the block's
+      parameter values and initial state as the FMU's start values;
+    * a name in ``blocks.robots.models.PLANTS`` (ValueError listing them if unknown).
+
+    ``name`` overrides the model identifier; ValueError naming it if it is not a C identifier.
+    """
+    if name is not None and not (isinstance(name, str) and _IDENTIFIER.match(name)):
+        raise ValueError(f"the FMU's model name must be a C identifier (letters, digits, _, not starting with a "
+                         f"digit), got {name!r}")
+    if isinstance(obj, SymbolicSystem):
+        if name is None or name == obj.name:
+            return obj
+        renamed = copy.copy(obj)
+        renamed.name = name
+        return renamed
+    if isinstance(obj, SymbolicPlant):
+        return SymbolicSystem.of_plant(obj, name=name)
+    if isinstance(obj, str):
         from blocks.robots.models import PLANTS
 
-        if plant not in PLANTS:
-            raise ValueError(f"unknown plant {plant!r}; exportable plants: {', '.join(sorted(PLANTS))}")
-        return PLANTS[plant]()
-    raise TypeError(f"plant must be a SymbolicPlant or a plant name, got {type(plant).__name__}")
+        if obj not in PLANTS:
+            raise ValueError(f"unknown plant {obj!r}; exportable plants: {', '.join(sorted(PLANTS))}")
+        return SymbolicSystem.of_plant(PLANTS[obj](), name=name)
+    if callable(getattr(obj, "as_system", None)):
+        system = obj.as_system(name=name)
+        if not isinstance(system, SymbolicSystem):
+            raise TypeError(f"{type(obj).__name__}.as_system() gave {type(system).__name__}, not a SymbolicSystem")
+        return system
+    if callable(getattr(obj, "as_symbolic", None)):
+        return SymbolicSystem.of_block(obj, name=name)
+    raise TypeError(f"cannot export {type(obj).__name__}: give a SymbolicSystem, a SymbolicPlant, a block that "
+                    "gives its equations, a Diagram (as_system) or a plant name")
 
 
 def resolve_version(fmi_version: str) -> str:
@@ -76,39 +103,40 @@ def resolve_interfaces(interfaces: str | Iterable[str]) -> tuple[str, ...]:
     return tuple(k for k in SUPPORTED_INTERFACES if k in chosen)
 
 
-def fmu_files(plant: SymbolicPlant | str, fmi_version: str = "2.0", interfaces: str | Iterable[str] = ("cs", "me"),
-              *, start_time: float = 0.0, stop_time: float = 10.0, step_size: float = 1e-2,
+def fmu_files(obj: Any, fmi_version: str = "2.0", interfaces: str | Iterable[str] = ("cs", "me"),
+              *, name: str | None = None, start_time: float = 0.0, stop_time: float = 10.0, step_size: float = 1e-2,
               tolerance: float = 1e-6, internal_step: float | None = None,
               timestamp: _dt.datetime | None = None) -> dict[str, bytes]:
-    """The text files of the FMU (modelDescription.xml and sources/*) without the binary."""
-    plant = resolve_plant(plant)
+    """The text files of the FMU (modelDescription.xml and sources/*) without the binary; ``obj`` and
+    ``name`` as for :func:`resolve_model`."""
+    system = resolve_model(obj, name)
     version = resolve_version(fmi_version)
     chosen = resolve_interfaces(interfaces)
     for label, value in (("start_time", start_time), ("stop_time", stop_time), ("step_size", step_size),
                          ("tolerance", tolerance)):
         if not math.isfinite(float(value)):
-            raise ValueError(f"plant '{plant.name}': {label} must be finite, got {value!r}")
+            raise ValueError(f"plant '{system.name}': {label} must be finite, got {value!r}")
     if not stop_time > start_time or not step_size > 0 or not tolerance > 0:
-        raise ValueError(f"plant '{plant.name}': need stop_time > start_time, step_size > 0 and tolerance > 0 "
+        raise ValueError(f"plant '{system.name}': need stop_time > start_time, step_size > 0 and tolerance > 0 "
                          f"(got {start_time}, {stop_time}, {step_size}, {tolerance})")
     internal = float(step_size if internal_step is None else internal_step)
     if not (internal > 0 and math.isfinite(internal)):
-        raise ValueError(f"plant '{plant.name}': internal_step must be positive and finite, got {internal_step!r}")
+        raise ValueError(f"plant '{system.name}': internal_step must be positive and finite, got {internal_step!r}")
     has_cs, has_me = "cs" in chosen, "me" in chosen
-    layout = variable_layout(plant, has_cs, internal)
+    layout = variable_layout(system, has_cs, internal)
     experiment = (float(start_time), float(stop_time), float(step_size), float(tolerance))
     runtime_name = RUNTIME_FILES[version]
     sources = ["model.c", runtime_name]
-    texts = model_sources(plant, layout, has_cs, has_me)
+    texts = model_sources(system, layout, has_cs, has_me)
     texts[runtime_name] = runtime_source(version)
     files = {f"sources/{name}": text.encode() for name, text in texts.items()}
     for header in _HEADERS[version]:
         files[f"sources/{header}"] = (fmpy_c_code_dir() / header).read_bytes()
     if version == "3.0":
-        files["sources/buildDescription.xml"] = build_description(plant, sources).encode()
+        files["sources/buildDescription.xml"] = build_description(system, sources).encode()
 
     def description(token: str, stamp: str) -> bytes:
-        return model_description(version, plant, layout, chosen, token, stamp, experiment, sources).encode()
+        return model_description(version, system, layout, chosen, token, stamp, experiment, sources).encode()
 
     files["modelDescription.xml"] = description(TOKEN_PLACEHOLDER, "1970-01-01T00:00:00Z")
     token = content_token(files)
@@ -117,14 +145,17 @@ def fmu_files(plant: SymbolicPlant | str, fmi_version: str = "2.0", interfaces: 
     return files
 
 
-def export_fmu(plant: SymbolicPlant | str, path: str | os.PathLike, fmi_version: str = "2.0",
-               interfaces: str | Iterable[str] = ("cs", "me"), *, binary: bool = True, start_time: float = 0.0,
+def export_fmu(obj: Any, path: str | os.PathLike, fmi_version: str = "2.0",
+               interfaces: str | Iterable[str] = ("cs", "me"), *, name: str | None = None, binary: bool = True,
+               start_time: float = 0.0,
                stop_time: float = 10.0, step_size: float = 1e-2, tolerance: float = 1e-6,
                internal_step: float | None = None, timestamp: _dt.datetime | None = None,
                work_dir: str | os.PathLike | None = None) -> Path:
-    """Write ``plant`` as an FMU to ``path`` and return the path.
+    """Write ``obj`` as an FMU to ``path`` and return the path.
 
-    plant : a SymbolicPlant or a name from ``blocks.robots.models.PLANTS``.
+    obj : a SymbolicSystem, a SymbolicPlant, a block that gives its equations, an object with
+        ``as_system()`` (a Diagram) or a name from ``blocks.robots.models.PLANTS`` (:func:`resolve_model`).
+    name : the model identifier (the system's name if None); a C identifier.
     fmi_version : "2.0" or "3.0".
     interfaces : "cs" (Co-Simulation) and/or "me" (Model Exchange), or "cs,me".
     binary : build the binary for this platform (needs cmake and a C compiler);
@@ -134,24 +165,24 @@ def export_fmu(plant: SymbolicPlant | str, path: str | os.PathLike, fmi_version:
     timestamp : generationDateAndTime (now, or $SOURCE_DATE_EPOCH, if None).
     work_dir : where to stage and build (a temporary directory if None).
     """
-    plant = resolve_plant(plant)
+    system = resolve_model(obj, name)
     path = Path(path)
-    files = fmu_files(plant, fmi_version, interfaces, start_time=start_time, stop_time=stop_time,
+    files = fmu_files(system, fmi_version, interfaces, start_time=start_time, stop_time=stop_time,
                       step_size=step_size, tolerance=tolerance, internal_step=internal_step, timestamp=timestamp)
     if not path.parent.is_dir():
-        raise ValueError(f"cannot write the FMU of plant '{plant.name}' to {path}: "
+        raise ValueError(f"cannot write the FMU of plant '{system.name}' to {path}: "
                          f"directory {path.parent} does not exist")
-    what = f"FMI {fmi_version} {'+'.join(i.upper() for i in resolve_interfaces(interfaces))} FMU of '{plant.name}'"
+    what = f"FMI {fmi_version} {'+'.join(i.upper() for i in resolve_interfaces(interfaces))} FMU of '{system.name}'"
     _LOG.info("generating the C sources and model description of the %s", what)
     if binary:
         _LOG.info("building the binary with cmake and the C compiler (a few seconds)")
-        with tempfile.TemporaryDirectory(dir=work_dir, prefix=f"fmu-{plant.name}-") as tmp:
+        with tempfile.TemporaryDirectory(dir=work_dir, prefix=f"fmu-{system.name}-") as tmp:
             stage = Path(tmp) / "fmu"
             for name, data in files.items():
                 target = stage / name
                 target.parent.mkdir(parents=True, exist_ok=True)
                 target.write_bytes(data)
-            build_binary(stage, Path(tmp) / "build", plant.name)
+            build_binary(stage, Path(tmp) / "build", system.name)
             for binary_path in sorted((stage / "binaries").rglob("*")):
                 if binary_path.is_file():
                     files[binary_path.relative_to(stage).as_posix()] = binary_path.read_bytes()

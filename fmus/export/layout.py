@@ -1,21 +1,34 @@
 """The variables of an exported FMU and their value references (the same layout in FMI 2.0 and 3.0).
 
-Value reference 0 is time, then the states, their derivatives, the inputs, the outputs, the plant
-parameters and, with Co-Simulation, the internal RK4 step ``rk4_step``.
+Value reference 0 is time, then the continuous states, their derivatives, the inputs, the outputs,
+the model parameters, one start parameter per continuous and per discrete state (``<state>_start``,
+see :func:`start_name`), the discrete states, the held values and, with Co-Simulation, the internal
+RK4 step ``rk4_step``.
 """
 
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 
-from blocks.symbolic import SymbolicPlant
+from blocks.symbolic import SymbolicSystem
 
 from .units import base_units, derivative_unit
 
-__all__ = ["INTERNAL_STEP_NAME", "Var", "Layout", "variable_layout"]
+__all__ = ["INTERNAL_STEP_NAME", "Var", "Layout", "variable_layout", "start_name"]
 
 INTERNAL_STEP_NAME = "rk4_step"
+_INDEX = re.compile(r"(\[[0-9,]+\])\Z")
+
+
+def start_name(state: str) -> str:
+    """The start parameter of ``state``: ``x`` -> ``x_start``, ``robot.q[1]`` -> ``robot.q_start[1]`` (the
+    suffix goes before an array index, so the name stays a structured FMI name)."""
+    match = _INDEX.search(state)
+    if match:
+        return f"{state[:match.start()]}_start{match.group(1)}"
+    return f"{state}_start"
 
 
 @dataclass(frozen=True)
@@ -45,6 +58,9 @@ class Layout:
     vr_u: int
     vr_y: int
     vr_p: int
+    vr_x0: int  # start parameters: NX continuous, then NXD discrete
+    vr_xd: int
+    vr_h: int
     vr_step: int | None
 
     @property
@@ -52,41 +68,61 @@ class Layout:
         return len(self.variables)
 
 
-def variable_layout(plant: SymbolicPlant, has_cs: bool, internal_step: float) -> Layout:
-    """The variables of ``plant``'s FMU; ``internal_step`` is the default of ``rk4_step`` (Co-Simulation)."""
-    nx, nu, ny, npar = plant.n_states, plant.n_inputs, plant.n_outputs, len(plant.parameters)
+def variable_layout(system: SymbolicSystem, has_cs: bool, internal_step: float) -> Layout:
+    """The variables of ``system``'s FMU; ``internal_step`` is the default of ``rk4_step`` (Co-Simulation)."""
+    nx, nu, ny, npar = system.n_states, system.n_inputs, system.n_outputs, len(system.parameters)
+    nxd, nh = len(system.discrete_states), len(system.held)
     vr_x = 1
     vr_dx, vr_u = vr_x + nx, vr_x + 2 * nx
     vr_y = vr_u + nu
     vr_p = vr_y + ny
+    vr_x0 = vr_p + npar
+    vr_xd = vr_x0 + nx + nxd
+    vr_h = vr_xd + nxd
     out = [Var("time", 0, "independent", "continuous", None, None, "s", "Simulation time")]
-    for i, s in enumerate(plant.states):
+    for i, s in enumerate(system.states):
         out.append(Var(s.name, vr_x + i, "local", "continuous", "exact", s.start, s.unit,
                        s.description or f"state {s.name}"))
-    for i, s in enumerate(plant.states):
+    for i, s in enumerate(system.states):
         out.append(Var(f"der({s.name})", vr_dx + i, "local", "continuous", "calculated", None,
                        derivative_unit(s.unit), f"time derivative of {s.name}", derivative_of=vr_x + i))
-    for i, s in enumerate(plant.input_scalars):
+    for i, s in enumerate(system.input_scalars):
         out.append(Var(s.name, vr_u + i, "input", "continuous", None, s.start, s.unit, s.description))
-    for i, s in enumerate(plant.output_scalars):
-        out.append(Var(s.name, vr_y + i, "output", "continuous", "calculated", None, s.unit, s.description))
-    for i, p in enumerate(plant.parameters):
+    for i, s in enumerate(system.output_scalars):
+        variability = "discrete" if system.is_discrete_output(i) else "continuous"
+        out.append(Var(s.name, vr_y + i, "output", variability, "calculated", None, s.unit, s.description))
+    for i, p in enumerate(system.parameters):
         out.append(Var(p.name, vr_p + i, "parameter", "tunable", "exact", p.default, p.unit,
                        p.description or f"parameter {p.name}", p.min, p.max))
+    for i, (s, kind) in enumerate([(s, "state") for s in system.states] +
+                                  [(s, "discrete state") for s in system.discrete_states]):
+        out.append(Var(start_name(s.name), vr_x0 + i, "parameter", "fixed", "exact", s.start, s.unit,
+                       f"start value of the {kind} {s.name}; setting it before the end of initialization also "
+                       f"sets {s.name} (whichever of the two is set last wins)"))
+    for i, s in enumerate(system.discrete_states):
+        out.append(Var(s.name, vr_xd + i, "local", "discrete", "exact", s.start, s.unit,
+                       s.description or f"discrete state {s.name}"))
+    for i, s in enumerate(system.held):
+        out.append(Var(s.name, vr_h + i, "local", "discrete", "exact", s.start, s.unit,
+                       s.description or f"held value {s.name}"))
     vr_step = None
     if has_cs:
-        if INTERNAL_STEP_NAME in {v.name for v in out}:
-            raise ValueError(f"plant '{plant.name}': the name '{INTERNAL_STEP_NAME}' is reserved for the "
-                             f"Co-Simulation step size")
-        vr_step = vr_p + npar
+        vr_step = vr_h + nh
         out.append(Var(INTERNAL_STEP_NAME, vr_step, "parameter", "tunable", "exact", internal_step, "s",
-                       "Co-Simulation only: internal fixed RK4 step; each communication step H is split into "
-                       "ceil(H/rk4_step) equal substeps that end exactly on the communication point",
-                       1e-12, math.inf))
+                       "Co-Simulation only: internal fixed RK4 step; each communication step H (each part "
+                       "between sample hits) is split into ceil(H/rk4_step) equal substeps that end exactly "
+                       "on the communication point (the hit)", 1e-12, math.inf))
+    seen: dict[str, Var] = {}
+    for v in out:
+        if v.name in seen:
+            why = (" (reserved for the Co-Simulation step size)" if v.name == INTERNAL_STEP_NAME else
+                   " (a state's start parameter has that name)" if v.vr >= vr_x0 else "")
+            raise ValueError(f"plant '{system.name}': the name '{v.name}' is used twice{why}")
+        seen[v.name] = v
     for v in out:
         if v.unit is not None:
             try:
                 base_units(v.unit)
             except ValueError as error:
-                raise ValueError(f"plant '{plant.name}': variable '{v.name}': {error}") from None
-    return Layout(tuple(out), vr_x, vr_dx, vr_u, vr_y, vr_p, vr_step)
+                raise ValueError(f"plant '{system.name}': variable '{v.name}': {error}") from None
+    return Layout(tuple(out), vr_x, vr_dx, vr_u, vr_y, vr_p, vr_x0, vr_xd, vr_h, vr_step)

@@ -1,4 +1,4 @@
-"""modelDescription.xml (FMI 2.0 or 3.0) and, for FMI 3.0, buildDescription.xml of an exported plant.
+"""modelDescription.xml (FMI 2.0 or 3.0) and, for FMI 3.0, buildDescription.xml of an exported system.
 
 Both versions describe the same layout (see :mod:`.layout`); they differ in spelling: FMI 2.0 writes a
 ``<ScalarVariable>`` with a ``<Real>`` child and refers to variables by 1-based position, FMI 3.0 writes a
@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from typing import Callable, Sequence
 from xml.sax.saxutils import escape as _xml_escape
 
-from blocks.symbolic import SymbolicPlant
+from blocks.symbolic import Dependency, SymbolicSystem
 
 from .identity import GENERATION_TOOL
 from .layout import Layout, Var
@@ -106,11 +106,32 @@ def _variable(dialect: _Dialect, v: Var, ref: Callable[[int], int]) -> str:
     return f'    <{dialect.variable} {" ".join(own + typed)}/>'
 
 
-def _dependencies(plant: SymbolicPlant, layout: Layout, ref) -> dict[int, tuple[list[int], list[str]]]:
+def _through_holds(system: SymbolicSystem, exprs, direct) -> list[tuple[Dependency, ...]]:
+    """``direct`` dependencies of each expression, with those through the held values it reads: at a hit
+    (Event Mode; a Co-Simulation communication point with a hit pending) h is H(t, x, xd, u, p) of the
+    current states and inputs. Such a dependency is "dependent"."""
+    held = dict(zip(system.held_symbols, system.held_expressions))
+    knowns = [("state", s) for s in system.state_symbols] + [("input", s) for s in system.input_symbols]
+    index = {("state", s): j for j, s in enumerate(system.state_symbols)}
+    index.update({("input", s): j for j, s in enumerate(system.input_symbols)})
+    rows = []
+    for expr, deps in zip(exprs, direct):
+        read = set().union(*(held[h].free_symbols for h in expr.free_symbols if h in held))
+        by_known = {(d.known, d.index): d for d in deps}
+        for known, symbol in knowns:
+            if symbol in read:
+                by_known[(known, index[(known, symbol)])] = Dependency(known, index[(known, symbol)], "dependent")
+        rows.append(tuple(by_known[k] for k in sorted(by_known, key=lambda k: (k[0] != "state", k[1]))))
+    return rows
+
+
+def _dependencies(system: SymbolicSystem, layout: Layout, ref) -> dict[int, tuple[list[int], list[str]]]:
     """vr of each derivative/output -> (dependency references, kinds), for Outputs and Derivatives."""
     result = {}
-    rows = [(layout.vr_dx + i, deps) for i, deps in enumerate(plant.derivative_dependencies)]
-    rows += [(layout.vr_y + i, deps) for i, deps in enumerate(plant.output_dependencies)]
+    derivative_deps = _through_holds(system, system.derivative_expressions, system.derivative_dependencies)
+    output_deps = _through_holds(system, system.output_expressions, system.output_dependencies)
+    rows = [(layout.vr_dx + i, deps) for i, deps in enumerate(derivative_deps)]
+    rows += [(layout.vr_y + i, deps) for i, deps in enumerate(output_deps)]
     for vr, deps in rows:
         pairs = sorted((ref(layout.vr_x + d.index if d.known == "state" else layout.vr_u + d.index), d.kind)
                        for d in deps)
@@ -118,16 +139,18 @@ def _dependencies(plant: SymbolicPlant, layout: Layout, ref) -> dict[int, tuple[
     return result
 
 
-def _initial_dependencies(plant: SymbolicPlant, layout: Layout, ref) -> dict[int, list[int]]:
-    """vr of each initial unknown -> references of the knowns (states, inputs, parameters) it depends on."""
-    vr_of = {s: layout.vr_x + i for i, s in enumerate(plant.state_symbols)}
-    vr_of.update({s: layout.vr_u + i for i, s in enumerate(plant.input_symbols)})
-    vr_of.update({s: layout.vr_p + i for i, s in enumerate(plant.parameter_symbols)})
+def _initial_dependencies(system: SymbolicSystem, layout: Layout, ref) -> dict[int, list[int]]:
+    """vr of each initial unknown -> references of the knowns (states, inputs, parameters, held values at
+    their start) it depends on in Initialization Mode."""
+    vr_of = {s: layout.vr_x + i for i, s in enumerate(system.state_symbols)}
+    vr_of.update({s: layout.vr_u + i for i, s in enumerate(system.input_symbols)})
+    vr_of.update({s: layout.vr_p + i for i, s in enumerate(system.parameter_symbols)})
+    vr_of.update({s: layout.vr_h + i for i, s in enumerate(system.held_symbols)})
     result = {}
-    exprs = [(layout.vr_dx + i, e) for i, e in enumerate(plant.derivative_expressions)]
-    exprs += [(layout.vr_y + i, e) for i, e in enumerate(plant.output_expressions)]
+    exprs = [(layout.vr_dx + i, e) for i, e in enumerate(system.derivative_expressions)]
+    exprs += [(layout.vr_y + i, e) for i, e in enumerate(system.output_expressions)]
     for vr, expr in exprs:
-        result[vr] = sorted(ref(vr_of[s]) for s in expr.free_symbols)
+        result[vr] = sorted(ref(vr_of[s]) for s in expr.free_symbols if s in vr_of)
     return result
 
 
@@ -160,10 +183,10 @@ def _experiment(start: float, stop: float, step: float, tolerance: float) -> str
             f'tolerance="{_num(tolerance)}" stepSize="{_num(step)}"/>')
 
 
-def model_description(version: str, plant: SymbolicPlant, layout: Layout, interfaces: Sequence[str], token: str,
+def model_description(version: str, system: SymbolicSystem, layout: Layout, interfaces: Sequence[str], token: str,
                       timestamp: str, experiment: tuple[float, float, float, float],
                       sources: Sequence[str]) -> str:
-    """modelDescription.xml of ``plant`` for FMI ``version`` ("2.0" or "3.0").
+    """modelDescription.xml of ``system`` for FMI ``version`` ("2.0" or "3.0").
 
     experiment : (start, stop, step, tolerance) of the DefaultExperiment.
     sources : the C files to compile (listed here in FMI 2.0, in buildDescription.xml in 3.0).
@@ -175,16 +198,16 @@ def model_description(version: str, plant: SymbolicPlant, layout: Layout, interf
     else:
         ref = int
     lines = ['<?xml version="1.0" encoding="UTF-8"?>',
-             f'<fmiModelDescription fmiVersion="{version}" modelName="{_attr(plant.name)}" '
+             f'<fmiModelDescription fmiVersion="{version}" modelName="{_attr(system.name)}" '
              f'{dialect.token}="{token}" '
-             f'description="{_attr(plant.description)}" generationTool="{GENERATION_TOOL}" '
+             f'description="{_attr(system.description)}" generationTool="{GENERATION_TOOL}" '
              f'generationDateAndTime="{timestamp}" variableNamingConvention="structured"'
              f'{dialect.root_extra}>']
     for key, element, own in (("me", "ModelExchange", dialect.model_exchange),
                               ("cs", "CoSimulation", dialect.co_simulation)):
         if key not in interfaces:
             continue
-        opening = f'  <{element} modelIdentifier="{plant.name}" {own} {dialect.capabilities}'
+        opening = f'  <{element} modelIdentifier="{system.name}" {own} {dialect.capabilities}'
         if dialect.source_files:
             files = "".join(f'<File name="{f}"/>' for f in sources)
             lines += [opening + ">", f"    <SourceFiles>{files}</SourceFiles>", f"  </{element}>"]
@@ -193,24 +216,26 @@ def model_description(version: str, plant: SymbolicPlant, layout: Layout, interf
     lines += _unit_definitions(layout) + _LOG_CATEGORIES + [_experiment(*experiment), "  <ModelVariables>"]
     lines += [_variable(dialect, v, ref) for v in layout.variables]
     lines.append("  </ModelVariables>")
-    deps = _dependencies(plant, layout, ref)
-    init = _initial_dependencies(plant, layout, ref)
-    outputs = [layout.vr_y + i for i in range(plant.n_outputs)]
-    derivatives = [layout.vr_dx + i for i in range(plant.n_states)]
+    deps = _dependencies(system, layout, ref)
+    init = _initial_dependencies(system, layout, ref)
+    outputs = [layout.vr_y + i for i in range(system.n_outputs)]
+    derivatives = [layout.vr_dx + i for i in range(system.n_states)]
     lines.append("  <ModelStructure>")
     if outputs:
         lines += _unknowns(dialect, dialect.outputs, outputs, ref, deps, True)
-    lines += _unknowns(dialect, dialect.derivatives, derivatives, ref, deps, True)
-    lines += _unknowns(dialect, dialect.initial_unknowns, sorted(outputs + derivatives), ref, init, False)
+    if derivatives:
+        lines += _unknowns(dialect, dialect.derivatives, derivatives, ref, deps, True)
+    if outputs or derivatives:
+        lines += _unknowns(dialect, dialect.initial_unknowns, sorted(outputs + derivatives), ref, init, False)
     lines += ["  </ModelStructure>", "</fmiModelDescription>", ""]
     return "\n".join(lines)
 
 
-def build_description(plant: SymbolicPlant, sources: Sequence[str]) -> str:
+def build_description(system: SymbolicSystem, sources: Sequence[str]) -> str:
     """buildDescription.xml (FMI 3.0): the C sources and the math library."""
     files = "\n".join(f'      <SourceFile name="{f}"/>' for f in sources)
     return ('<?xml version="1.0" encoding="UTF-8"?>\n<fmiBuildDescription fmiVersion="3.0">\n'
-            f'  <BuildConfiguration modelIdentifier="{plant.name}">\n'
+            f'  <BuildConfiguration modelIdentifier="{system.name}">\n'
             f'    <SourceFileSet language="C99">\n{files}\n    </SourceFileSet>\n'
             '    <Library name="m" external="true" description="C math library (link with -lm)"/>\n'
             '  </BuildConfiguration>\n</fmiBuildDescription>\n')

@@ -179,15 +179,18 @@ fmi2Status fmi2EnterEventMode(fmi2Component comp) {
 }
 
 fmi2Status fmi2NewDiscreteStates(fmi2Component comp, fmi2EventInfo *info) {
+    int status, defined = 0;
+    double next = 0.0;
     INSTANCE_OR_ERROR(comp);
     REQUIRE("fmi2NewDiscreteStates", IN(PH_EVENT));
+    status = rt_event_update(c, &defined, &next);
     info->newDiscreteStatesNeeded = fmi2False;
     info->terminateSimulation = fmi2False;
     info->nominalsOfContinuousStatesChanged = fmi2False;
     info->valuesOfContinuousStatesChanged = fmi2False;
-    info->nextEventTimeDefined = fmi2False;
-    info->nextEventTime = 0.0;
-    return fmi2OK;
+    info->nextEventTimeDefined = defined ? fmi2True : fmi2False;
+    info->nextEventTime = next;
+    return (fmi2Status)status;
 }
 
 fmi2Status fmi2EnterContinuousTimeMode(fmi2Component comp) {

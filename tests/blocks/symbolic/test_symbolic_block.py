@@ -86,7 +86,12 @@ def test_model_refusals(kwargs, message):
         SymbolicPlant("m", "bad", **kwargs)
 
 
-def test_the_exporter_refuses_what_it_cannot_export_yet():
+def test_the_exporter_takes_a_discrete_model(tmp_path):
+    """A discrete model's FMU: its state a discrete local with a start parameter, its output the held value."""
+    from fmpy import read_model_description
     from fmus import export_fmu
-    with pytest.raises(ValueError, match="model 'acc' has discrete states: the exporter takes continuous models"):
-        export_fmu(accumulator(), "/nonexistent/acc.fmu")
+    path = export_fmu(accumulator(), tmp_path / "acc.fmu", binary=False)
+    names = {v.name: v for v in read_model_description(str(path)).modelVariables}
+    assert (names["x"].causality, names["x"].variability, float(names["x"].start)) == ("local", "discrete", 1.0)
+    assert (names["x_start"].causality, names["x_start"].variability) == ("parameter", "fixed")
+    assert names["held.y"].variability == names["y"].variability == "discrete"
