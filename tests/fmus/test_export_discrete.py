@@ -25,16 +25,18 @@ DT = 1e-3  # the master's RK4 step = the FMU's rk4_step
 T_END = 0.5
 A, B, KP, KI, R0 = 2.0, 3.0, 0.8, 4.0, 0.5
 
-x, u, a, b = sp.symbols("x u a b")
-LAG = SymbolicPlant("lag", "first-order lag dx/dt = -a x + b u, y = x", states=[State(x, 1.0)],
+t, x, u, a, b = sp.symbols("t x u a b")
+# the time enters f (a disturbance), H (a feedforward) and F (a drift), so the FMU's t is checked at each
+LAG = SymbolicPlant("lag", "first-order lag dx/dt = -a x + b u + 0.2 sin(5 t), y = x", states=[State(x, 1.0)],
                     inputs=[Input("u", [u])], outputs=[Output("y", [x])],
-                    parameters=[SymbolicParameter(a, A), SymbolicParameter(b, B)], derivatives=[-a * x + b * u])
+                    parameters=[SymbolicParameter(a, A), SymbolicParameter(b, B)],
+                    derivatives=[-a * x + b * u + 0.2 * sp.sin(5 * t)], time=t)
 y_in, r, z, kp, ki = sp.symbols("y r z kp ki")
-PI = SymbolicPlant("pi", "discrete PI u = kp (r - y) + ki z, z[k+1] = z[k] + Ts (r - y)",
+PI = SymbolicPlant("pi", "discrete PI u = kp (r - y) + ki z + 0.05 cos(3 t), z[k+1] = z[k] + Ts (r - y) + 0.01 t",
                    discrete_states=[State(z, 0.0)], inputs=[Input("y", [y_in]), Input("r", [r])],
-                   outputs=[Output("u", [kp * (r - y_in) + ki * z])],
+                   outputs=[Output("u", [kp * (r - y_in) + ki * z + 0.05 * sp.cos(3 * t)])],
                    parameters=[SymbolicParameter(kp, KP), SymbolicParameter(ki, KI)],
-                   updates=[z + TS * (r - y_in)], sample_time=TS)
+                   updates=[z + TS * (r - y_in) + 0.01 * t], sample_time=TS, time=t)
 
 
 def _loop_system():
@@ -43,12 +45,13 @@ def _loop_system():
     X, Z, U, R = S("plant.x"), S("ctrl.z"), S("ctrl.u"), S("r")
     a_, b_, kp_, ki_ = S("plant.a"), S("plant.b"), S("ctrl.kp"), S("ctrl.ki")
     return SymbolicSystem(
-        "loop", "a lag under a discrete PI controller", states=[State(X, 1.0)], derivatives=[-a_ * X + b_ * U],
+        "loop", "a lag under a discrete PI controller", states=[State(X, 1.0)],
+        derivatives=[-a_ * X + b_ * U + 0.2 * sp.sin(5 * t)], time=t,
         inputs=[Input("r", [R], start=R0)], outputs=[Output("y", [X]), Output("u", [U])],
         parameters=[SymbolicParameter(a_, A), SymbolicParameter(b_, B), SymbolicParameter(kp_, KP),
                     SymbolicParameter(ki_, KI)],
-        discrete_states=[State(Z, 0.0)], updates=[Z + TS * (R - X)], held=[State(U, 0.0)],
-        held_values=[kp_ * (R - X) + ki_ * Z], sample_time=TS)
+        discrete_states=[State(Z, 0.0)], updates=[Z + TS * (R - X) + 0.01 * t], held=[State(U, 0.0)],
+        held_values=[kp_ * (R - X) + ki_ * Z + 0.05 * sp.cos(3 * t)], sample_time=TS)
 
 
 LOOP = _loop_system()
@@ -130,7 +133,7 @@ def test_co_simulation_equals_the_master_for_communication_steps_of_10_5_and_25_
     np.testing.assert_allclose(out["y"], y_m[::5], rtol=0, atol=1e-9)
     np.testing.assert_allclose(out["u"], u_m[::5], rtol=0, atol=1e-9)
     assert np.all(out["u"][1::2] == out["u"][0:-1:2])  # 5 ms after a hit: the value held since the hit
-    assert u_m[0] == pytest.approx(KP * (R0 - 1.0))  # the t0 hit: u from the inputs at t0
+    assert u_m[0] == pytest.approx(KP * (R0 - 1.0) + 0.05)  # the t0 hit: u from the inputs at t0
 
 
 @pytest.mark.parametrize("version", VERSIONS)
@@ -191,7 +194,7 @@ def test_start_parameters_set_the_continuous_and_the_discrete_state(fmus, versio
                            output=["y", "u", "ctrl.z"], start_values={"plant.x_start": x0, "ctrl.z_start": z0})
         out = _last_per_time(out) if kind == "ModelExchange" else out
         assert out["y"][0] == x0
-        assert out["u"][0] == pytest.approx(KP * (R0 - x0) + KI * z0, rel=1e-15)  # the t0 hit from the start
+        assert out["u"][0] == pytest.approx(KP * (R0 - x0) + KI * z0 + 0.05, rel=1e-15)  # the t0 hit
         if kind == "ModelExchange":  # after the t0 event: z updated from its start
             assert out["ctrl.z"][0] == pytest.approx(z0 + TS * (R0 - x0), rel=1e-15)
 
