@@ -5,8 +5,6 @@ and the discrete PI alone; start parameters; FMU state round trips across a hit.
 The master's semantics at a sample hit (diagrams/engine/codegen.py): the discrete block's outputs are
 recomputed from the current inputs and held, the point is logged, then its states are updated."""
 
-import ctypes
-
 import numpy as np
 import pytest
 import sympy as sp
@@ -56,6 +54,11 @@ def _loop_system():
 
 LOOP = _loop_system()
 ALONE = SymbolicSystem.of_plant(PI)
+OFFSET = 0.004  # the first hit of SHIFTED: strictly inside the first 5 ms communication step
+PI_SHIFTED = SymbolicPlant("pi_shifted", PI.description, discrete_states=PI.discrete_states, inputs=PI.inputs,
+                           outputs=PI.outputs, parameters=PI.parameters, updates=PI.update_expressions,
+                           sample_time=TS, offset=OFFSET, time=t)
+SHIFTED = SymbolicSystem.of_plant(PI_SHIFTED)
 
 
 @pytest.fixture(scope="module")
@@ -63,6 +66,8 @@ def fmus(exported_fmus):
     jobs = {("loop", v): dict(plant=LOOP, name=f"loop-{v}", fmi_version=v, internal_step=DT, step_size=TS)
             for v in VERSIONS}
     jobs.update({("pi", v): dict(plant=ALONE, name=f"pi-{v}", fmi_version=v, step_size=TS) for v in VERSIONS})
+    jobs.update({("shifted", v): dict(plant=SHIFTED, name=f"shifted-{v}", fmi_version=v, step_size=TS)
+                 for v in VERSIONS})
     return exported_fmus.get(jobs)
 
 
@@ -86,7 +91,8 @@ def _last_per_time(out):
     return out[keep]
 
 
-@pytest.mark.parametrize("key", [(n, v) for n in ("loop", "pi") for v in VERSIONS], ids=lambda k: f"{k[0]}-{k[1]}")
+@pytest.mark.parametrize("key", [(n, v) for n in ("loop", "pi", "shifted") for v in VERSIONS],
+                         ids=lambda k: f"{k[0]}-{k[1]}")
 def test_discrete_fmus_validate(fmus, key):
     assert validate_fmu(str(fmus[key])) == []
 
@@ -147,27 +153,12 @@ def test_model_exchange_with_cvode_equals_the_master(fmus, master, version):
         np.testing.assert_allclose(got, want, rtol=0, atol=1e-6 * np.abs(want).max())
 
 
-@pytest.mark.parametrize("version", VERSIONS)
-def test_discrete_block_alone_with_a_held_input_per_step_equals_the_master(fmus, version):
-    """The PI alone (of_plant), a 5 ms communication step, the input y held over each step: its output at
-    each point equals the master fed by the same piecewise-constant table, to 1e-12."""
-    step, n = 0.005, 40
-    rng = np.random.default_rng(7)
-    ys = rng.uniform(-1, 1, n + 1)
-    d = Diagram()
-    d.add("ctrl", SymbolicBlock(PI))
-    d.add("src", FromArray(step * np.arange(n + 1), ys, interpolation="hold", sample_time=step))
-    d.add("ref", Constant(R0))
-    d.connect("src.y", "ctrl.y")
-    d.connect("ref.y", "ctrl.r")
-    res = simulate(d, n * step, step)
-    want = res["ctrl.u"][:, 0]
-    assert len(set(np.round(want, 12))) > n // 3  # it moves
-    path = extract(str(fmus[("pi", version)]))
-    md = read_model_description(path)
+def _piecewise_run(unzipdir, version, ys, step):
+    """The FMU's output ``u`` at each communication point k * step, the input y = ys[k] held over each step."""
+    md = read_model_description(unzipdir)
     vr = {v.name: v.valueReference for v in md.modelVariables}
     fmu = (FMU2Slave if version == "2.0" else FMU3Slave)(
-        guid=md.guid, unzipDirectory=path, modelIdentifier=md.coSimulation.modelIdentifier, instanceName="pi")
+        guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.coSimulation.modelIdentifier, instanceName="pi")
     get, put = (fmu.getReal, fmu.setReal) if version == "2.0" else (fmu.getFloat64, fmu.setFloat64)
     fmu.instantiate()
     if version == "2.0":
@@ -176,14 +167,51 @@ def test_discrete_block_alone_with_a_held_input_per_step_equals_the_master(fmus,
     put([vr["r"], vr["y"]], [R0, ys[0]])
     fmu.exitInitializationMode()
     got = []
-    for k in range(n + 1):
+    for k in range(len(ys)):
         put([vr["y"]], [ys[k]])
         got.append(get([vr["u"]])[0])
-        if k < n:
+        if k < len(ys) - 1:
             fmu.doStep(k * step, step)
-    np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
     fmu.terminate()
     fmu.freeInstance()
+    return np.array(got)
+
+
+def _piecewise_master(model, ys, step, dt):
+    """The master's ``ctrl.u`` at the points k * step, fed by ys held over each step (a sampled table)."""
+    d = Diagram()
+    d.add("ctrl", SymbolicBlock(model))
+    d.add("src", FromArray(step * np.arange(len(ys)), ys, interpolation="hold", sample_time=step))
+    d.add("ref", Constant(R0))
+    d.connect("src.y", "ctrl.y")
+    d.connect("ref.y", "ctrl.r")
+    res = simulate(d, (len(ys) - 1) * step, dt)
+    every = int(round(step / dt))
+    return res["ctrl.u"][::every, 0]
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_discrete_block_alone_with_a_held_input_per_step_equals_the_master(fmus, version):
+    """The PI alone (of_plant), a 5 ms communication step, the input y held over each step: its output at
+    each point equals the master fed by the same piecewise-constant table, to 1e-12."""
+    step = 0.005
+    ys = np.random.default_rng(7).uniform(-1, 1, 41)
+    want = _piecewise_master(PI, ys, step, step)
+    assert len(set(np.round(want, 12))) > 10  # it moves
+    got = _piecewise_run(extract(str(fmus[("pi", version)])), version, ys, step)
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_hits_strictly_inside_a_communication_step_use_the_held_input(fmus, version):
+    """The clock shifted by 4 ms: every hit falls inside a 5 ms communication step and is committed there
+    with the input held over the step, as in the master (dt = 1 ms) fed by the same sampled table."""
+    step = 0.005
+    ys = np.random.default_rng(11).uniform(-1, 1, 41)
+    want = _piecewise_master(PI_SHIFTED, ys, step, 1e-3)
+    got = _piecewise_run(extract(str(fmus[("shifted", version)])), version, ys, step)
+    assert got[0] == 0.0 and got[1] != 0.0  # held at 0 until the first hit at 4 ms
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
 
 
 @pytest.mark.parametrize("version", VERSIONS)
