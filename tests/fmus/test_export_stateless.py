@@ -2,6 +2,9 @@
 algebraic source of time y = A sin(w t) and a Gain block (``SymbolicSystem.of_block``); what the exporter
 takes and refuses (``resolve_model``)."""
 
+import shutil
+import subprocess
+
 import numpy as np
 import pytest
 import sympy as sp
@@ -61,6 +64,24 @@ def test_a_gain_block_gives_k_times_its_input(fmus, version, kind):
     assert {v.name: float(v.start) for v in md.modelVariables if v.causality == "parameter"}["k"] == 2.0
     (y,) = md.outputs
     assert [d.name for d in y.dependencies] == ["u"] and y.dependenciesKind == ["tunable"]
+
+
+@pytest.mark.skipif(shutil.which("gcc") is None, reason="needs gcc")
+@pytest.mark.parametrize("version", VERSIONS)
+def test_the_c_of_models_without_states_or_inputs_is_strict_c99(tmp_path, version):
+    """No zero-length arrays and no warnings: gcc -std=c99 -pedantic -Wall -Wextra -Werror on the sources of
+    a source of time (no states, no inputs) and a gain (no states), each with CS, ME or both."""
+    for obj in (SINE, Gain(2.0)):
+        for interfaces in (("cs",), ("me",), ("cs", "me")):
+            files = fmu_files(obj, version, interfaces)
+            folder = tmp_path / f"{version}-{'-'.join(interfaces)}"
+            for name, data in files.items():
+                (folder / name).parent.mkdir(parents=True, exist_ok=True)
+                (folder / name).write_bytes(data)
+            for source in ("model.c", "fmi2.c" if version == "2.0" else "fmi3.c"):
+                run = subprocess.run(["gcc", "-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror", "-fsyntax-only",
+                                      str(folder / "sources" / source)], capture_output=True, text=True)
+                assert run.returncode == 0, run.stderr
 
 
 def test_what_the_exporter_takes():
