@@ -12,7 +12,7 @@ from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
 from blocks import Gain, Lookup1D
-from blocks.symbolic import Output, State, SymbolicParameter, SymbolicPlant, SymbolicSystem
+from blocks.symbolic import Output, State, SymbolicBlock, SymbolicParameter, SymbolicPlant, SymbolicSystem
 from fmus.export import export_fmu, fmu_files
 from fmus.export.fmu import resolve_model
 from fmus.export.layout import start_name
@@ -102,6 +102,25 @@ def test_what_the_exporter_takes():
     md = fmu_files(Gain(2.0), "3.0", name="gain2")["modelDescription.xml"].decode()
     assert 'modelIdentifier="gain2"' in md and 'modelName="gain2"' in md
     assert start_name("x") == "x_start" and start_name("robot.q[2]") == "robot.q_start[2]"
+    # a block's parameter values and initial state are the FMU's start values
+    x, a = sp.symbols("x a")
+    decay = SymbolicPlant("decay", "dx/dt = -a x", states=[State(x, 1.0)], outputs=[Output("y", [x])],
+                          parameters=[SymbolicParameter(a, 1.0)], derivatives=[-a * x])
+    md = read_model_description(_zip(fmu_files(SymbolicBlock(decay, x0=[2.5], a=3.0), "2.0")))
+    starts = {v.name: float(v.start) for v in md.modelVariables if v.start is not None}
+    assert (starts["x"], starts["x_start"], starts["a"]) == (2.5, 2.5, 3.0)
+
+
+def _zip(files):
+    import io
+    import zipfile
+
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w") as archive:
+        for name, data in files.items():
+            archive.writestr(name, data)
+    buffer.seek(0)
+    return buffer
 
 
 def test_what_the_exporter_refuses(tmp_path):
