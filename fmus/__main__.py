@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import re
 import sys
 from typing import Sequence
 
@@ -63,16 +64,18 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     try:
         version, interfaces = resolve_version(args.fmi), resolve_interfaces(args.interfaces)
+        name = args.name_opt or identifier(args.name.rpartition(":")[2] if ":" in args.name else args.name)
+        if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name):
+            raise ValueError(f"the model name must be a C identifier (letters, digits, _), got {name!r}")
         target = load(args.name)
     except ValueError as error:
         parser.error(str(error))  # exit status 2
-    name = args.name_opt or identifier(args.name.rpartition(":")[2] if ":" in args.name else args.name)
     out = args.out or f"{name}.fmu"
     logging.basicConfig(level=logging.INFO, format="%(message)s", stream=sys.stderr)  # what it builds, as it builds
     try:
         path = export_fmu(target, out, fmi_version=version, interfaces=interfaces, binary=not args.source_only,
                           name=name)
-    except (ValueError, FMUBuildError, OSError) as error:
+    except (ValueError, TypeError, FMUBuildError, OSError) as error:
         return _error(error)
     print(path)
     return 0

@@ -22,6 +22,7 @@ any sympy Symbols; the C printer indexes them.
 
 from __future__ import annotations
 
+import copy
 import math
 import re
 from dataclasses import replace
@@ -166,6 +167,14 @@ class SymbolicSystem:
         """For each scalar output, the states and inputs it depends on directly (through no hold)."""
         return dependencies(self.output_expressions, self.jacobian("dgdx"), self.jacobian("dgdu"),
                             self.state_symbols, self.input_symbols, self.parameter_symbols)
+
+    def renamed(self, name: str) -> "SymbolicSystem":
+        """The same equations under another model name (its derived structure shared)."""
+        if not isinstance(name, str) or not _IDENTIFIER.match(name):
+            raise ValueError(f"model name must be a C identifier (letters, digits, _), got {name!r}")
+        twin = copy.copy(self)
+        twin.name = name
+        return twin
 
     def __repr__(self) -> str:
         clock = f", clock {self.sample_time:g} s" if self.has_clock else ""

@@ -617,8 +617,9 @@ def test_source_only_fmus_for_each_interface_validate(tmp_path, version, interfa
 
 # ----------------------------------------------------------------- bad input
 def test_bad_input_gives_clear_value_errors(tmp_path):
-    with pytest.raises(ValueError, match=r"unknown plant 'rover'; exportable plants: differential_drive, "
-                                         r"dynamic_robot, unicycle"):
+    with pytest.raises(ValueError, match=r"unknown export target 'rover': give a registered name \(unicycle, "
+                                         r"differential_drive, dynamic_robot, thesis\.ch2\.ffoism_follower, .*\) or "
+                                         r"module:function"):
         export_fmu("rover", tmp_path / "r.fmu", binary=False)
     with pytest.raises(ValueError, match=r"unsupported FMI version '1\.0'; supported: 2\.0, 3\.0"):
         export_fmu("unicycle", tmp_path / "u.fmu", fmi_version="1.0", binary=False)
@@ -657,8 +658,10 @@ def _cli(*args, cwd=REPO):
 def test_cli_lists_and_exports(tmp_path):
     listing = _cli("list")
     assert listing.returncode == 0
-    assert [line.split("\t")[0] for line in listing.stdout.splitlines()] == [
-        "differential_drive", "dynamic_robot", "unicycle"]
+    assert [line.split()[0] for line in listing.stdout.splitlines()] == [
+        "unicycle", "differential_drive", "dynamic_robot", "thesis.ch2.ffoism_follower", "thesis.ch2.closed_loop",
+        "thesis.ch3.closed_loop", "thesis.ch4.dsm_controller", "thesis.ch4.closed_loop"]
+    assert "(2.31)" in listing.stdout and "DSM (4.17)" in listing.stdout
     out = tmp_path / "robot.fmu"
     run = _cli("export", "dynamic_robot", "--fmi", "3.0", "--interfaces", "cs", "--out", str(out))
     assert run.returncode == 0, run.stderr
@@ -673,10 +676,15 @@ def test_cli_lists_and_exports(tmp_path):
 @pytest.mark.slow
 @pytest.mark.parametrize("args, status, text", [
     # bad arguments: status 2, nothing done
-    (("export", "rover"), 2, "unknown plant 'rover'"),
+    (("export", "rover"), 2, "unknown export target 'rover'"),
+    (("export", "blocks.nothing:here"), 2, "cannot import blocks.nothing"),
+    (("export", "blocks.library:no_such"), 2, "blocks.library has no function 'no_such'"),
     (("export", "unicycle", "--fmi", "4.0", "--source-only"), 2, "unsupported FMI version '4.0'"),
     (("export", "unicycle", "--interfaces", "cs,xx", "--source-only"), 2, "unknown FMU interface 'xx'"),
-    (("export",), 2, "the following arguments are required: NAME"),
+    (("export",), 2, "the following arguments are required: TARGET"),
+    (("export", "unicycle", "--name", "2bad", "--source-only"), 2, "model name must be a C identifier"),
+    (("export", "diagrams.scenarios.thesis.ch3:hexagon_offsets", "--source-only"), 1,
+     "cannot export ndarray"),
     (("frobnicate",), 2, "invalid choice: 'frobnicate'"),
     # the export failed: status 1
     (("export", "unicycle", "--out", "/nonexistent-dir/u.fmu", "--source-only"), 1, "does not exist"),
