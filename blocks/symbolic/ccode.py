@@ -38,12 +38,18 @@ def c_expression(expr) -> str:
 
 
 def c_statements(exprs: Sequence[sp.Expr], target: str | Sequence[str], skip_zeros: bool = False, prefix: str = "t",
-                 indent: str = "    ") -> list[str]:
+                 indent: str = "    ", rename: dict | None = None) -> list[str]:
     """C statements computing ``target[k] = exprs[k]`` (or ``target[k] = ...`` for a sequence of
-    destinations), common sub-expressions hoisted into locals ``<prefix>0, <prefix>1, ...``."""
+    destinations), common sub-expressions hoisted into locals ``<prefix>0, <prefix>1, ...``; ``rename``
+    maps symbols to what the C reads (``x[0]``...), applied after the hoisting, to the small pieces (a
+    composed model's expressions share subtrees that a substitution over the whole would walk again
+    and again)."""
     places = [f"{target}[{k}]" for k in range(len(exprs))] if isinstance(target, str) else list(target)
     indexed = [(k, e) for k, e in enumerate(exprs) if not (skip_zeros and e == 0)]
     replacements, reduced = sp.cse([e for _, e in indexed], symbols=sp.numbered_symbols(prefix))
+    if rename:
+        replacements = [(sym, expr.xreplace(rename)) for sym, expr in replacements]
+        reduced = [expr.xreplace(rename) for expr in reduced]
     lines = [f"{indent}const double {sym} = {c_expression(expr)};" for sym, expr in replacements]
     lines += [f"{indent}{places[k]} = {c_expression(expr)};" for (k, _), expr in zip(indexed, reduced)]
     return lines

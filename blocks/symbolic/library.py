@@ -13,6 +13,7 @@ from functools import cache
 
 import sympy as sp
 
+from ..units import element_units
 from .block import SymbolicBlock
 from .plant import Input, Output, State, SymbolicParameter, SymbolicPlant
 
@@ -21,11 +22,11 @@ __all__ = ["constant", "gain", "signed_sum", "elementwise", "switch", "minmax", 
 
 @cache
 def _constant_model(n: int, unit) -> SymbolicPlant:
-    c = sp.symbols(f"c0:{n}")
+    c, units = sp.symbols(f"c0:{n}"), element_units(unit, n)
     return SymbolicPlant("Constant", "y = value",
-                         parameters=[SymbolicParameter(ci, 0.0, unit, description=f"value[{i + 1}]")
-                                     for i, ci in enumerate(c)],
-                         outputs=[Output("y", list(c), unit=unit, description="constant value")])
+                         parameters=[SymbolicParameter(ci, 0.0, ui, description=f"value[{i + 1}]")
+                                     for i, (ci, ui) in enumerate(zip(c, units))],
+                         outputs=[Output("y", list(c), unit=units, description="constant value")])
 
 
 def constant(n: int, unit, value) -> SymbolicBlock:

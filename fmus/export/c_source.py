@@ -49,9 +49,10 @@ def _c_double(value: float | None, default: str = "0.0") -> str:
     return repr(float(value))
 
 
-def _c_body(exprs: Sequence[sp.Expr], target: str, skip_zeros: bool) -> str:
-    """C statements computing target[k] = exprs[k] with common sub-expressions hoisted, one per line."""
-    return "\n".join(c_statements(exprs, target, skip_zeros))
+def _c_body(exprs: Sequence[sp.Expr], target, skip_zeros: bool, rename: dict) -> str:
+    """C statements computing target[k] = exprs[k] with common sub-expressions hoisted, one per line,
+    the model's symbols renamed to the C arrays."""
+    return "\n".join(c_statements([sp.sympify(e) for e in exprs], target, skip_zeros, rename=rename))
 
 
 def model_sources(system: SymbolicSystem, layout: Layout, has_cs: bool, has_me: bool) -> dict[str, str]:
@@ -66,9 +67,6 @@ def model_sources(system: SymbolicSystem, layout: Layout, has_cs: bool, has_me: 
         to_c.update({s: arrays[name][i] for i, s in enumerate(symbols)})
     if system.time is not None:
         to_c[system.time] = sp.Symbol("t", real=True)
-
-    def c(exprs):
-        return [sp.sympify(e).xreplace(to_c) for e in exprs]
 
     jac = system.jacobian_expressions()
     n_cols = nx + nu
@@ -106,9 +104,9 @@ def model_sources(system: SymbolicSystem, layout: Layout, has_cs: bool, has_me: 
         STARTS=", ".join(_c_double(v.start) for v in layout.variables),
         MINS=", ".join(_c_double(v.min, "-HUGE_VAL") for v in layout.variables),
         MAXS=", ".join(_c_double(v.max, "HUGE_VAL") for v in layout.variables),
-        DERIVATIVES=_c_body(c(system.derivative_expressions), "dx", False),
-        OUTPUTS=_c_body(c(system.output_expressions), "y", False),
-        JACOBIAN=_c_body(c(list(full)), "jac", True),
-        HIT="\n".join(c_statements(c(system.update_expressions + system.held_expressions), hit_targets)),
+        DERIVATIVES=_c_body(system.derivative_expressions, "dx", False, to_c),
+        OUTPUTS=_c_body(system.output_expressions, "y", False, to_c),
+        JACOBIAN=_c_body(list(full), "jac", True, to_c),
+        HIT=_c_body(system.update_expressions + system.held_expressions, hit_targets, False, to_c),
         CHECKS="".join(checks))
     return {"model.h": header, "model.c": source}

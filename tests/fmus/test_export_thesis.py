@@ -6,7 +6,7 @@
 * chapter 4's loop, its DSM sampled every 0.1 s, gives the same values at communication steps of
   0.1, 0.05 and 0.25 s (the hits inside a step subdivide it);
 * the controllers, fed by an input held over each communication step, give the master's block fed by
-  the same held inputs;
+  the same held inputs (in FMPy, and as an FmuBlock in this master);
 * the ME FMUs through FMPy's CVODE follow the master's run to CVODE's tolerance;
 * chapter 2's comparison with its controller replaced by the controller's own exported ME FMU
   (``Diagram.replace``) gives the same Table 2.2 indices to 1e-9.
@@ -126,16 +126,19 @@ CONTROLLERS = {  # target: (step, horizon, {input port: function of t})
 
 
 @pytest.mark.parametrize("target", sorted(CONTROLLERS))
-@pytest.mark.parametrize("master, version", [("fmpy", "2.0"), ("fmpy", "3.0"), ("ecos", "3.0")])
+@pytest.mark.parametrize("master, version", [("fmpy", "2.0"), ("fmpy", "3.0"), ("this", "2.0"), ("this", "3.0")])
 def test_a_controller_fed_by_held_inputs_gives_the_masters_block(built, target, master, version):
+    """FMPy's loop and this master (the FMU as an FmuBlock) set u(t_k) before reading y(t_k); libcosim and Ecos
+    read an output right after doStep, before u(t_k) is set (tests/real_masters.py), so a controller's
+    feedthrough output there lags one step by design: they run the controllers inside the closed loops."""
     step, horizon, signals = CONTROLLERS[target]
     times = np.arange(int(round(horizon / step)) + 1) * step
     d = Diagram("fed")
-    d.add("ctl", load(target))
+    controller = d.add("ctl", load(target))
     for port, f in signals.items():
         d.add(f"in_{port}", _held(times, f))
         d.connect(f"in_{port}.y", f"ctl.{port}", check_units=False)
-    res = simulate(d, horizon, min(step, DT), log_interval=step)
+    res = simulate(d, horizon, step)  # t_k = k step here and in the runners, so the held inputs are the same
     path = built[(target, version)]
     md = read_model_description(str(path))
     inputs = {}
@@ -146,7 +149,9 @@ def test_a_controller_fed_by_held_inputs_gives_the_masters_block(built, target, 
     _, got = RUNNERS[master](path, inputs, outs, step, horizon)
     first_port = outs[0].split("[")[0]
     ours = np.column_stack([got[n] for n in outs if n.split("[")[0] == first_port])
-    np.testing.assert_allclose(ours, np.asarray(res[f"ctl.{first_port}"]), rtol=0,
+    inner = controller.exposed_outputs.get(first_port) if isinstance(controller, Diagram) else None
+    signal = f"ctl/{inner[0]}.{inner[1]}" if inner else f"ctl.{first_port}"
+    np.testing.assert_allclose(ours, np.asarray(res[signal]), rtol=0,
                                atol=1e-9 * (1 + np.abs(ours).max()))
 
 

@@ -140,8 +140,9 @@ def follower_controller(p: dict, variant: str, L_d: float, psi_d: float, theta_d
 
 
 def follower_subsystem(d: Diagram, prefix: str, p: dict, variant: str, L_d: float, psi_d: float,
-                       q0, leader: str, leader_dU: str) -> None:
-    """Add follower ``prefix``'s blocks (formation, torque law, plant, disturbances) to ``d``."""
+                       q0, leader: str | None, leader_dU: str | None) -> None:
+    """Add follower ``prefix``'s blocks (formation, torque law, plant, disturbances) to ``d``; with
+    ``leader`` None the leader's q, U and dU are the diagram's exposed inputs q_l, U_l, dU_l."""
     form, law = follower_controller(p, variant, L_d, psi_d, q0[2])
     d.add(f"{prefix}form", form)
     d.add(f"{prefix}ctrl", law)
@@ -152,9 +153,13 @@ def follower_subsystem(d: Diagram, prefix: str, p: dict, variant: str, L_d: floa
     d.add(f"{prefix}taud", SinusoidalTorque(p["tau_d_amplitude"], p["tau_d_omega"],
                                             unit=plant.input_port("tau_d").unit))
     d.add(f"{prefix}dH", ParametricUncertainty(scale=p["delta_H_scale"]))
-    d.connect(f"{leader}.q", f"{prefix}form.q_l")
-    d.connect(f"{leader}.U", f"{prefix}form.U_l")
-    d.connect(leader_dU, f"{prefix}form.dU_l")
+    if leader is None:
+        for port in ("q_l", "U_l", "dU_l"):
+            d.expose_input(port, f"{prefix}form.{port}")
+    else:
+        d.connect(f"{leader}.q", f"{prefix}form.q_l")
+        d.connect(f"{leader}.U", f"{prefix}form.U_l")
+        d.connect(leader_dU, f"{prefix}form.dU_l")
     d.connect(f"{prefix}robot.q", f"{prefix}form.q")
     d.connect(f"{prefix}robot.U", f"{prefix}form.U")
     d.connect(f"{prefix}robot.U", f"{prefix}ctrl.U")
@@ -165,13 +170,18 @@ def follower_subsystem(d: Diagram, prefix: str, p: dict, variant: str, L_d: floa
     d.connect(f"{prefix}dH.Delta_H", f"{prefix}robot.Delta_H", check_units=False)
 
 
-def build_comparison(p: dict, variant: str) -> Diagram:
-    d = Diagram(f"ch2 comparison {variant}")
+def comparison_leader(p: dict) -> Circle:
+    """2.5.2's leader: the circle v = w = 1 through q_l(0)."""
     r = math.hypot(*p["leader_q0"][:2])
     phase = math.atan2(p["leader_q0"][1], p["leader_q0"][0])
-    d.add("leader", Circle(radius=p["leader_v"] / p["leader_w"], omega=p["leader_w"],
-                           center=(p["leader_q0"][0] - r * math.cos(phase), p["leader_q0"][1] - r * math.sin(phase)),
-                           phase=phase))
+    return Circle(radius=p["leader_v"] / p["leader_w"], omega=p["leader_w"],
+                  center=(p["leader_q0"][0] - r * math.cos(phase), p["leader_q0"][1] - r * math.sin(phase)),
+                  phase=phase)
+
+
+def build_comparison(p: dict, variant: str) -> Diagram:
+    d = Diagram(f"ch2 comparison {variant}")
+    d.add("leader", comparison_leader(p))
     d.add("leader_dU", Constant([0.0, 0.0], unit=ACCELERATION))
     follower_subsystem(d, "f1", p, variant, p["L_d"], p["psi_d"], p["follower_q0"], "leader", "leader_dU.y")
     return d
