@@ -8,6 +8,7 @@
 * the controllers, fed by an input held over each communication step, give the master's block fed by
   the same held inputs (in FMPy, and as an FmuBlock in this master);
 * the ME FMUs through FMPy's CVODE follow the master's run to CVODE's tolerance;
+* a composed model's directional derivatives are its Jacobian (central differences);
 * chapter 2's comparison with its controller replaced by the controller's own exported ME FMU
   (``Diagram.replace``) gives the same Table 2.2 indices to 1e-9.
 """
@@ -179,3 +180,69 @@ def test_chapter_2_with_its_controller_as_its_own_fmu_gives_table_2_2(tmp_path):
         for axis, value in a[index].items():
             assert b[index][axis] == pytest.approx(value, rel=1e-9), (index, axis)
     assert b["TV_tau"] == pytest.approx(a["TV_tau"], rel=1e-9)
+
+
+@pytest.mark.parametrize("target", sorted(CLOSED_LOOPS))
+def test_closed_loops_in_model_exchange_follow_the_master(built, native_runs, target):
+    """FMPy's CVODE (rtol 1e-8) on each closed loop's ME FMU, at the end of the horizon: to 1e-4 of the
+    signals' scale (the switching laws make CVODE take small steps; the sampled laws give time events)."""
+    horizon, signals = CLOSED_LOOPS[target]
+    path = built[(target, "2.0")]
+    names = [n for group in _names(path, [o for o, _ in signals]) for n in group]
+    res = simulate_fmu(str(path), fmi_type="ModelExchange", stop_time=horizon, output_interval=horizon / 10,
+                       relative_tolerance=1e-8, output=names)
+    got = np.array([res[n][-1] for n in names])
+    reference = native_runs[target][-1]
+    np.testing.assert_allclose(got, reference, rtol=0, atol=1e-4 * (1 + np.abs(reference).max()))
+
+
+def test_the_directional_derivatives_of_a_composed_model_are_its_jacobian(built):
+    """The FFOISM follower (51 states, 12 inputs, its parts composed): getDirectionalDerivative against
+    central differences of the FMU's own derivatives and outputs, at its start with inputs set."""
+    import ctypes
+
+    from fmpy import extract
+    from fmpy.fmi2 import FMU2Model
+
+    path = built[("thesis.ch2.ffoism_follower", "2.0")]
+    md = read_model_description(str(path))
+    x_vr = [d.variable.derivative.valueReference for d in md.derivatives]
+    dx_vr = [d.variable.valueReference for d in md.derivatives]
+    u_vr = [v.valueReference for v in md.modelVariables if v.causality == "input"]
+    y_vr = [v.valueReference for v in md.modelVariables if v.causality == "output"]
+    fmu = FMU2Model(guid=md.guid, unzipDirectory=extract(str(path)), modelIdentifier=md.modelExchange.modelIdentifier,
+                    instanceName="jac")
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    fmu.newDiscreteStates()
+    fmu.enterContinuousTimeMode()
+    nx = len(x_vr)
+    rng = np.random.default_rng(5)
+    x0 = np.array(fmu.getReal(x_vr)) + rng.uniform(-0.05, 0.05, nx)
+    u0 = rng.uniform(-1.0, 1.0, len(u_vr)) + np.array([1.0, 0.0, 1.5, 1.0, 1.0, 0.0, 0.0, 2.5, -0.75, 1.5, 0.2, 0.1])
+
+    def evaluate(xx, uu):
+        fmu.setContinuousStates((ctypes.c_double * nx)(*xx), nx)
+        fmu.setReal(u_vr, list(uu))
+        dx = (ctypes.c_double * nx)()
+        fmu.getDerivatives(dx, nx)
+        return np.array(list(dx) + list(fmu.getReal(y_vr)))
+
+    base = np.concatenate([x0, u0])
+    evaluate(x0, u0)
+    knowns = x_vr + u_vr
+    J = np.column_stack([fmu.getDirectionalDerivative(dx_vr + y_vr, knowns, list(np.eye(len(knowns))[j]))
+                         for j in range(len(knowns))])
+    FD = np.zeros_like(J)
+    for j in range(len(knowns)):
+        h = 1e-6 * max(1.0, abs(base[j]))
+        plus, minus = base.copy(), base.copy()
+        plus[j] += h
+        minus[j] -= h
+        FD[:, j] = (evaluate(plus[:nx], plus[nx:]) - evaluate(minus[:nx], minus[nx:])) / (2 * h)
+    fmu.terminate()
+    fmu.freeInstance()
+    assert np.abs(J).max() > 1.0  # not trivially zero
+    np.testing.assert_allclose(J, FD, rtol=0, atol=1e-5 * max(1.0, np.abs(J).max()))
