@@ -11,6 +11,7 @@ from blocks.robots import TrackingLaw, Unicycle
 from blocks.robots.trajectories import Circle
 from blocks.symbolic import Input, Output, State, SymbolicBlock, SymbolicParameter, SymbolicPlant
 from diagrams import Diagram, DiagramError, simulate
+from diagrams.scenarios.registry import get
 from diagrams.scenarios.thesis import exportables
 from tests.system_loop import run_system
 
@@ -115,6 +116,16 @@ def test_what_cannot_be_composed_is_refused_by_name(case, message):
             d.expose_output("y", "c.y")
     with pytest.raises(DiagramError, match=message):
         d.as_system("2x" if case == "bad_name" else None)
+
+
+def test_chapter_4s_predictive_controller_stays_in_python():
+    """DPSM solves a QP at each hit (4.25)-(4.27): the closed loop is refused, naming the block."""
+    from diagrams.scenarios.thesis import ch4
+
+    d = ch4.build_variant(get("thesis.ch4.comparison").params(), "DPSM")
+    d.expose_output("q", "follower.q")
+    with pytest.raises(DiagramError, match=r"block 'ctrl' \(DPSMFormation\) has no equations"):
+        d.as_system("dpsm")
 
 
 def test_an_exposed_name_must_be_an_identifier():

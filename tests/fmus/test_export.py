@@ -671,6 +671,10 @@ def test_cli_lists_and_exports(tmp_path):
     assert validate_fmu(str(out)) == []
     md = read_model_description(str(out))
     assert md.fmiVersion == "3.0" and md.modelExchange is None and md.coSimulation is not None
+    target = _cli("export", "diagrams.scenarios.thesis.exportables:ch4_dsm_controller", "--source-only",
+                  cwd=tmp_path)  # module:function, named after the function
+    assert target.returncode == 0, target.stderr
+    assert target.stdout.strip() == "ch4_dsm_controller.fmu" and (tmp_path / "ch4_dsm_controller.fmu").exists()
 
 
 @pytest.mark.slow

@@ -31,7 +31,7 @@ def outputs(block, t):
 def test_circle_is_the_closed_form(t, r, w, p, cx, cy):
     q, U = outputs(Circle(r, w, (cx, cy), p), t)
     a = w * t + p
-    np.testing.assert_allclose(q, [cx + r * math.cos(a), cy + r * math.sin(a), a + math.copysign(math.pi / 2, w)],
+    np.testing.assert_allclose(q, [cx + r * math.cos(a), cy + r * math.sin(a), a + (math.pi / 2 if w >= 0 else -math.pi / 2)],  # w = -0.0 is w >= 0
                                rtol=1e-14, atol=1e-13)
     assert list(U) == [r * abs(w), w]
 
