@@ -10,14 +10,24 @@ import numpy as np
 __all__ = ["Result"]
 
 
-def _table(compiled, rows) -> np.ndarray:
-    """Rows as one array, a column per scalar signal: 2-D blocks of rows (the C loop's logs) as they
-    are, a row of per-signal values (the Python loops') flattened."""
-    if len(rows) == 1 and isinstance(rows[0], np.ndarray):
-        return rows[0]
-    parts = [r if isinstance(r, np.ndarray) else
-             np.concatenate([np.asarray(v, dtype=float).ravel() for v in r]).reshape(1, -1) for r in rows]
-    return np.vstack(parts) if parts else np.zeros((0, sum(s.size for s in compiled.signals)))
+class Logged:
+    """Rows logged by the C loop (:mod:`diagrams.engine.native.loop`): ``time`` (shape (n,)) and
+    ``data`` {signal index: its C-ordered (n, size) array}, of the signals kept only. A run's
+    ``times`` list holds the times of its other rows only (a Logged block carries its own)."""
+
+    __slots__ = ("time", "data")
+
+    def __init__(self, time: np.ndarray, data: dict[int, np.ndarray]):
+        self.time, self.data = time, data
+
+    def __len__(self) -> int:
+        return len(self.time)
+
+
+def _part(row, i: int, size: int) -> np.ndarray:
+    """Signal ``i``'s values in one entry of a run's rows: a :class:`Logged` block, or one row of
+    per-signal values (the Python loops')."""
+    return row.data[i] if isinstance(row, Logged) else np.asarray(row[i], dtype=float).reshape(1, size)
 
 
 class Result:
@@ -35,21 +45,27 @@ class Result:
 
     @classmethod
     def from_rows(cls, compiled, times, rows, keep=None) -> "Result":
+        """The result of a run's logged ``rows`` (each the per-signal values of one point, whose time
+        is the next of ``times``, or a :class:`Logged` block of points, used as it is)."""
         order = {b: i for i, b in enumerate(compiled.order)}
         idx = list(range(len(compiled.signals))) if keep is None else keep
         idx.sort(key=lambda i: (order[compiled.signals[i].block], i))
-        table = _table(compiled, rows) if any(isinstance(r, np.ndarray) for r in rows) else None
-        offsets = np.cumsum([0] + [s.size for s in compiled.signals])
+        blocks = any(isinstance(r, Logged) for r in rows)
         sigs, units = {}, {}
         for i in idx:
             s = compiled.signals[i]
-            if table is not None:
-                data = table[:, offsets[i]:offsets[i + 1]].copy()
+            if blocks:
+                data = (rows[0].data[i] if len(rows) == 1 else
+                        np.concatenate([_part(r, i, s.size) for r in rows]))
             elif rows:
                 data = np.array([r[i] for r in rows], dtype=float).reshape(len(rows), s.size)
             else:
                 data = np.zeros((0, s.size))
             sigs[s.name], units[s.name] = data, s.unit
+        if blocks:  # the Logged blocks' times in their place among the listed ones
+            listed = iter(times)
+            times = rows[0].time if len(rows) == 1 else np.concatenate(
+                [r.time if isinstance(r, Logged) else [next(listed)] for r in rows])
         return cls(times, sigs, units)
 
     @property
@@ -83,6 +99,8 @@ class Result:
 
     def first_non_finite(self):
         """``(signal name, time)`` of the earliest non-finite value (evaluation order breaks ties), or None."""
+        if all(np.isfinite(data).all() for data in self.signals.values()):
+            return None  # the common case, without a per-row pass
         best = None
         for name, data in self.signals.items():
             bad = ~np.isfinite(data).all(axis=1)

@@ -105,7 +105,7 @@ def simulate(diagram: Diagram, t_end: float, dt: float, t0: float = 0.0, solver:
             else:
                 loop = _fixed_step if solver in FIXED_STEP else _scipy
             failure = loop(RunSpec(compiled, x, float(t0), dt, n, every, solver, rtol, atol, rows, times,
-                                   h_last, float(t_end)))
+                                   h_last, float(t_end), keep))
         except SimulationError as exc:
             if exc.result is None:  # raised in a loop (events that do not settle): keep what was computed
                 exc.result = Result.from_rows(compiled, times, rows, keep)
@@ -152,6 +152,10 @@ class _ProgressTimes(list):
 
     def append(self, t):
         super().append(t)
+        self.reached(t)
+
+    def reached(self, t):
+        """The run is at ``t`` (a point the C loop logged with its own times)."""
         if t >= self._next or t >= self._t_end:
             self._next = t + self._every
             self._progress(t, self._t_end)

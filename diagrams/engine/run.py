@@ -34,6 +34,7 @@ class RunSpec:
     times: list
     h_last: float = 0.0
     t_end: float | None = None
+    keep: Any = None  # the indices of the signals kept in the result (None: all), for loops that log only those
 
     @property
     def rk4(self) -> bool:

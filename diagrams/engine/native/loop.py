@@ -3,7 +3,7 @@
 The same arithmetic as the Python loop (:func:`diagrams.engine.master._fixed_step`): the time of
 point k is ``t0 + k dt``, RK4's stages at ``t + dt/2`` and ``t0 + (k + 1) dt``, the same
 operation order, IEEE doubles without contraction; logging writes into preallocated arrays.
-The loop runs in up to 100 chunks so that ``progress`` still moves.
+The loop runs in one call, or in up to 100 chunks where ``progress`` is watched.
 """
 
 from __future__ import annotations
@@ -19,42 +19,42 @@ CHUNKS = 100
 
 def native_fixed_step(run):
     """Run ``run`` (a :class:`~diagrams.engine.run.RunSpec` of a wholly fused diagram); returns
-    None, or ``(t, x)`` at the first non-finite state (the rows before it logged)."""
+    None, or ``(t, x)`` at the first non-finite state (the rows before it logged). The signals
+    logged (``run.keep``) go straight into their result arrays: one
+    :class:`~diagrams.results.Logged` block in ``run.rows``, its times with it (not in ``run.times``)."""
     c = run.compiled
     prog, nx, n, every = c.native, c.n_states, run.n, run.every
-    n_sig = prog.source.n_signals
     prog.start(run.x0)
-    n_rows = len(range(0, n, every))
-    log_t, log_s = np.empty(max(n_rows, 1)), np.empty((max(n_rows, 1), prog.S.size))
-    done, chunk = 0, max(1, -(-n // CHUNKS))
+    log = prog.log_buffers(len(range(0, n, every)) + 2, run.keep)  # + point n and t_end
+    plain = type(run.times) is list  # else it tells progress(t, t_end) as the run advances: about 100 calls
+    done, chunk = 0, max(1, n if plain else -(-n // CHUNKS))
     for k_from in range(0, n, chunk):
-        rows, failed = prog.fixed_steps(run.t0, run.dt, k_from, min(n, k_from + chunk), every, run.rk4,
-                                        log_t[done:], log_s[done:])
-        if type(run.times) is list:
-            run.times.extend(log_t[done:done + rows].tolist())
-        else:  # it tells progress(t, t_end) as it grows
-            for t in log_t[done:done + rows].tolist():
-                run.times.append(t)
+        rows, failed = prog.fixed_steps(run.t0, run.dt, k_from, min(n, k_from + chunk), every, run.rk4, log, done)
         done += rows
+        if rows and not plain:
+            run.times.reached(float(log.time[done - 1]))
         if failed >= 0:
-            run.rows.append(log_s[:done, :n_sig])
+            run.rows.append(log.logged(done))
             return run.time(failed), prog.X[:nx].tolist()
-    run.rows.append(log_s[:done, :n_sig])
     if run.h_last:
         t = run.time(n)
         if run.logged(n):
-            _log(run, prog, t, n, n_sig)
+            done = _log(run, prog, log, done, t, n)
         t4 = run.t_end if c.array_mode else t + run.h_last  # as the Python loop's last stage
         if not prog.one_step(t, n, run.h_last, t4, run.rk4):
+            run.rows.append(log.logged(done))
             return run.t_end, prog.X[:nx].tolist()
-        _log(run, prog, run.t_end, END, n_sig)
+        done = _log(run, prog, log, done, run.t_end, END)
     elif n % every == 0:
-        _log(run, prog, run.time(n), n, n_sig)
+        done = _log(run, prog, log, done, run.time(n), n)
+    run.rows.append(log.logged(done))
     return None
 
 
-def _log(run, prog, t, k, n_sig):
-    """The signals at point ``k`` at ``t`` from the state in ``X``, as one logged row."""
+def _log(run, prog, log, row, t, k):
+    """The signals at point ``k`` at ``t`` from the state in ``X``, as row ``row`` of ``log``; the next row."""
     prog.evaluate(t, prog.X[:run.compiled.n_states].copy(), k)
-    run.rows.append(prog.S[:n_sig].reshape(1, -1).copy())
-    run.times.append(t)
+    prog.log_point(log, row, t)
+    if type(run.times) is not list:
+        run.times.reached(t)
+    return row + 1

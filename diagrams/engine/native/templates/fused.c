@@ -10,9 +10,13 @@
  * point (-1 elsewhere), major 1 at a communication point (sampled blocks have hits) and 0 in a stage. A run evaluates a sequence of fused nodes, in feedthrough order, reading
  * and writing S; Python writes into S the signals of the Python blocks a run reads.
  *
+ * The pointers of a function never overlap (restrict): the compiler may keep S and X entries in
+ * registers across blocks and share the sin/cos of one value between the blocks that compute it.
+ *
  * Placeholders:
  *   @NX@, @NS@, @NXD@  sizes of X, S and XD (at least 1 each, to keep the arrays legal C)
- *   @RUNS@  the run functions: void run<r>(double t, const double *X, const double *P, double *S, double *DX)
+ *   @RUNS@  the run functions: void run<r>(double t, const double *restrict X, const double *restrict P,
+ *           double *restrict S, double *restrict DX)
  *   @EVAL@  the statements of every node in order (the whole diagram), for the stepping loop; empty
  *           when the diagram is not wholly fused (the loop is then not used)
  *   @UPDATES@  the sampled blocks' discrete updates, each at its hits
@@ -29,8 +33,8 @@
 @RUNS@
 
 /* The whole diagram once: every signal into S and the derivatives into DX. */
-static void eval_all(double t, const double *X, const double *XD, const double *P, double *S, double *DX,
-                     long k, int major)
+static void eval_all(double t, const double *restrict X, const double *restrict XD, const double *restrict P,
+                     double *restrict S, double *restrict DX, long k, int major)
 {
     (void)XD; (void)k; (void)major;
 @EVAL@
@@ -77,12 +81,22 @@ static void step(double t, double h, double t4, int rk4, double *X, const double
     for (i = 0; i < NX; ++i) X[i] = X[i] + h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
 }
 
+/* The signals in S as row `row` of the log: signal j (n_log of them) is the log_size[j] values from
+ * S + log_off[j], its rows one after the other from log_dst[j]. */
+static void log_row(long row, const double *S, long n_log, const long *log_off, const long *log_size,
+                    double *const *log_dst)
+{
+    for (long j = 0; j < n_log; ++j)
+        memcpy(log_dst[j] + row * log_size[j], S + log_off[j], (size_t)log_size[j] * sizeof(double));
+}
+
 /* Master steps k_from .. k_to - 1 of dt from t0 (the time of point k is t0 + k dt, never summed):
- * the signals at each point k with k % every == 0 logged into log_t / log_s (row after row);
- * returns the number of rows written; *fail = k + 1 if the state became non-finite in step k
- * (the loop stops there), else -1. */
+ * the signals at each point k with k % every == 0 logged as rows row0, row0 + 1, ... (times into
+ * log_t, signals by log_row); returns the number of rows written; *fail = k + 1 if the state became
+ * non-finite in step k (the loop stops there), else -1. */
 long fused_steps(double t0, double dt, long k_from, long k_to, long every, int rk4, double *X, double *XD,
-                 const double *P, double *S, double *log_t, double *log_s, long *fail)
+                 const double *P, double *S, double *log_t, long row0, long n_log, const long *log_off,
+                 const long *log_size, double *const *log_dst, long *fail)
 {
     double k1[NX] = {0.0};
     long rows = 0, k;
@@ -91,8 +105,8 @@ long fused_steps(double t0, double dt, long k_from, long k_to, long every, int r
         const double t = t0 + (double)k * dt;
         eval_all(t, X, XD, P, S, k1, k, 1);
         if (k % every == 0) {
-            log_t[rows] = t;
-            memcpy(log_s + rows * NS, S, NS * sizeof(double));
+            log_t[row0 + rows] = t;
+            log_row(row0 + rows, S, n_log, log_off, log_size, log_dst);
             ++rows;
         }
         update_all(t, k, XD, P, S);
@@ -103,6 +117,13 @@ long fused_steps(double t0, double dt, long k_from, long k_to, long every, int r
         }
     }
     return rows;
+}
+
+/* The signals in S as row `row` of the log (a point the loop above does not log). */
+void fused_log(long row, const double *S, long n_log, const long *log_off, const long *log_size,
+               double *const *log_dst)
+{
+    log_row(row, S, n_log, log_off, log_size, log_dst);
 }
 
 /* One step of h from point k at t with the last stage at t4 (a run's shorter last step), the
