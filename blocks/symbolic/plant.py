@@ -702,7 +702,13 @@ class SymbolicPlant:
         return any(self.feedthrough.values())
 
     def port_layout(self) -> PortLayout:
-        """Ports with sizes, units and offsets into the flat u and y vectors."""
+        """Ports with sizes, units and offsets into the flat u and y vectors (computed once per model:
+        every block of the model reads it)."""
+        if "port_layout" not in self._cache:
+            self._cache["port_layout"] = self._port_layout()
+        return self._cache["port_layout"]
+
+    def _port_layout(self) -> PortLayout:
         def specs(ports, scalars, with_start):
             out, offset = [], 0
             for port in ports:

@@ -315,5 +315,15 @@ def generate(c) -> tuple[str, dict]:
     step = [] if c.array_mode else e.rk4_step(stage_body)
     e.ns.update(H=c.H, XD=c.XD, EMPTY=np.zeros(0) if c.array_mode else [])
     source = "\n".join(major + [""] + stage + [""] + step + [""] + extra) + "\n"
-    exec(compile(source, "<diagram>", "exec"), e.ns)
+    code = _CODE.pop(source, None) or compile(source, "<diagram>", "exec")
+    _CODE[source] = code  # the most recent last
+    while len(_CODE) > CODE_CACHE:
+        del _CODE[next(iter(_CODE))]
+    exec(code, e.ns)
     return source, e.ns
+
+
+#: How many compiled sources :func:`generate` keeps: a diagram of the same structure compiled again
+#: (a sweep, a benchmark repeat) reuses the code object and only executes it in a fresh namespace.
+CODE_CACHE = 64
+_CODE: dict = {}

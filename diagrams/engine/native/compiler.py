@@ -26,7 +26,8 @@ __all__ = ["CompilerMissing", "BuildFailed", "find_compiler", "build_library", "
 #: IEEE arithmetic as Python's: no fast-math, no contraction into FMA (bit-equal results).
 FLAGS = ("-O2", "-fPIC", "-shared", "-std=c99", "-fno-fast-math", "-ffp-contract=off", "-fno-strict-aliasing")
 
-_LOADED: dict[str, ctypes.CDLL] = {}
+_LOADED: dict[str, ctypes.CDLL] = {}  # by hash
+_KEYS: dict[tuple, str] = {}  # (compiler command, source) -> its hash
 
 
 class CompilerMissing(RuntimeError):
@@ -38,7 +39,24 @@ class BuildFailed(RuntimeError):
 
 
 def find_compiler() -> list[str]:
-    """The compiler's command (a list), or CompilerMissing naming what was looked for."""
+    """The compiler's command (a list), or CompilerMissing naming what was looked for (looked up
+    once per value of ``$DIAGRAMS_CC``, ``$CC`` and ``$PATH``)."""
+    env = (os.environ.get("DIAGRAMS_CC"), os.environ.get("CC"), os.environ.get("PATH"))
+    found = _FOUND.get(env)
+    if found is None:
+        try:
+            found = _FOUND[env] = _find_compiler()
+        except CompilerMissing as exc:
+            found = _FOUND[env] = exc
+    if isinstance(found, CompilerMissing):
+        raise CompilerMissing(str(found))
+    return list(found)
+
+
+_FOUND: dict = {}
+
+
+def _find_compiler() -> list[str]:
     for var in ("DIAGRAMS_CC", "CC"):
         value = os.environ.get(var)
         if value:
@@ -66,7 +84,9 @@ def build_library(source: str) -> tuple[ctypes.CDLL, float, bool]:
     compile time in seconds) or taken from the cache (``built`` False, the load time)."""
     start = time.perf_counter()
     cmd = find_compiler()
-    key = hashlib.sha256("\0".join([*cmd, *FLAGS, source]).encode()).hexdigest()[:32]
+    key = _KEYS.get((tuple(cmd), source))  # a source seen before in this process is not hashed again
+    if key is None:
+        key = _KEYS[(tuple(cmd), source)] = hashlib.sha256("\0".join([*cmd, *FLAGS, source]).encode()).hexdigest()[:32]
     if key in _LOADED:
         return _LOADED[key], time.perf_counter() - start, False
     target = cache_dir() / f"{key}.so"

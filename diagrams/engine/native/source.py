@@ -83,6 +83,14 @@ def cluster(compiled, forms: dict) -> list:
     return [comps[i] for i in order]
 
 
+#: The parameters of a run function and of ``derivatives`` (the arrays never overlap).
+_SIGNATURE = "(double t, const double *restrict X, const double *restrict P, double *restrict S, double *restrict DX)"
+
+#: How many C texts :class:`FusedSource` keeps, by :meth:`FusedSource.structure`: a diagram of the same
+#: structure compiled again (a sweep, a repeated run) reuses its text without any sympy work.
+TEXT_CACHE = 32
+_TEXTS: dict = {}
+
 _IDENT = re.compile(r"\b[A-Za-z_][A-Za-z0-9_]*\b")
 _TEMPLATES: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()  # model -> {kind: lines}
 
@@ -147,7 +155,24 @@ class FusedSource:
         self.runs = self._runs()
         self.folded = self._fold()
         self.whole = set(forms) == set(compiled.blocks)  # then the stepping loop may run in C
-        self.text = self._text()
+        key = self.structure()
+        self.text = _TEXTS.pop(key, None) or self._text()
+        _TEXTS[key] = self.text  # the most recent last
+        while len(_TEXTS) > TEXT_CACHE:
+            del _TEXTS[next(iter(_TEXTS))]
+
+    def structure(self) -> tuple:
+        """Everything the C text depends on: the nodes in order, the fused blocks' models (the
+        objects: a model is built once and shared by its blocks), kinds and wiring, the signal and
+        state layout, the sample timing, the split nodes, the folding. Parameter values are not in
+        it (they are run-time values in ``P``)."""
+        c = self.c
+        return (tuple((tuple(comp), loop) for comp, loop in self.components),
+                tuple((b, form.model, type(c.blocks[b]).__name__, c.state_slice.get(b), c.timing.get(b),
+                       tuple(c.connections[(b, p.name)] for p in c.blocks[b].inputs))
+                      for b, form in self.forms.items()),
+                tuple((s.block, s.port, s.size) for s in c.signals), c.n_states,
+                tuple((b, tuple(ports)) for b, ports in c.pre.items()), self.folded, self.whole)
 
     def _runs(self) -> list[Run]:
         runs, current = [], None
@@ -281,10 +306,9 @@ class FusedSource:
             body = [line for node in run.nodes for line in code[node]]
             if self.folded and run is self.runs[-1]:
                 body += derivs
-            runs_c += [f"void run{run.index}(double t, const double *X, const double *P, double *S, double *DX)",
+            runs_c += [f"void run{run.index}{_SIGNATURE}",
                        "{", "    const long k = -1, major = 0; (void)k; (void)major;", *body, "}", ""]
-        runs_c += ["void derivatives(double t, const double *X, const double *P, double *S, double *DX)",
-                   "{", *derivs, "}", ""]
+        runs_c += [f"void derivatives{_SIGNATURE}", "{", *derivs, "}", ""]
         every = [line for comp, _ in self.components for line in code.get(comp[0], ())] + derivs
         template = files(__package__) / "templates" / "fused.c"
         return render("fused.c", template.read_text(encoding="utf-8"), NX=str(max(self.c.n_states, 1)),
