@@ -47,6 +47,7 @@ name and return numpy arrays.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any, Iterable, Sequence
 
@@ -132,6 +133,9 @@ def _shape_text(shape) -> str:
 
 def _check_value(obj, name, value, shape, integer, unit, low, high, low_open, high_open) -> np.ndarray:
     """``value`` as a float array after the checks of :meth:`Parameter.check` (the one implementation)."""
+    if shape == () and (type(value) is float or (type(value) is int and abs(value) < 2 ** 62)) and _scalar_passes(
+            float(value), integer, low, high, low_open, high_open):
+        return np.array(float(value))  # the common case (a plain number in range), without numpy checks
     where = f"{obj.describe()}: parameter {name} = {format_value(value)}"
     try:
         arr = np.asarray(value)
@@ -161,6 +165,14 @@ def _check_value(obj, name, value, shape, integer, unit, low, high, low_open, hi
         if np.any(bad):
             raise ParameterError(f"{where} must be {'<' if high_open else '<='} {high}{unit}")
     return arr
+
+
+def _scalar_passes(v: float, integer, low, high, low_open, high_open) -> bool:
+    """Does the plain number ``v`` pass every check of :func:`_check_value`? (If not, that function
+    finds which and says so.)"""
+    return (math.isfinite(v) and (not integer or v == math.floor(v))
+            and (low is None or (v > low if low_open else v >= low))
+            and (high is None or (v < high if high_open else v <= high)))
 
 
 def check_parameter(block, name: str, value, **spec):
