@@ -5,8 +5,12 @@ the distributed ADFOFTSMC law (3.18)-(3.25) with D^0.78 e (fast L1 rule) and
 the adaptive bound (3.24), sampled at 1 ms, uniform uncertainty (+-0.025,
 seeded) in (3.2), a random spanning tree of N followers, RK4 at dt = 1 ms.
 The numpy loop does the same computation (same sparse L + B, same fractional
-operator, same random draws) with no blocks; both are run in the same process,
-and their final states are compared. Reported: wall time per robot-step.
+operator, same random draws) with no blocks; all are run in the same process,
+and their final states are compared. The diagram runs on the Python backend and on the C
+backend (``backend="c"``: the blocks with equations fused into generated C, the others Python,
+called once per stage: ADFOFTSMC and the uncertainty stay Python; the robots and (3.8) have
+equations up to N = ``SYMBOLIC_MAX_ROBOTS``). Reported: wall times and their ratios to the
+numpy loop, the C backend's time per robot-step and its build time.
 """
 
 from __future__ import annotations
@@ -106,42 +110,79 @@ def numpy_loop(n, T, dt=1e-3, seed=0):
     return np.concatenate([z.ravel(), th, nu, w])
 
 
-def rows(T: float = 10.0, sizes=(10, 100, 1000), dt: float = 1e-3) -> list[dict]:
-    """One dict per N: seconds per robot-step for the diagram and the numpy loop, their ratio,
-    and the largest difference of the final states."""
-    from ..engine import simulate
+def _timed(fn):
+    t0 = time.perf_counter()
+    out = fn()
+    return time.perf_counter() - t0, out
+
+
+def rows(T: float = 10.0, sizes=(10, 100, 1000), dt: float = 1e-3, symbolic_max: int | None = None) -> list[dict]:
+    """One dict per N: wall seconds of the numpy loop, of the diagram on the Python backend and on
+    the C backend (``backend="c"``, its fused C built before timing: ``build_s`` the first build,
+    compiler included, or the cache's), their ratios to the numpy loop, the blocks fused, and the
+    largest differences of the final states (C against numpy; C against Python, expected 0).
+    ``symbolic_max`` replaces ``SYMBOLIC_MAX_ROBOTS`` while the diagrams are built (equations for
+    more robots: the build then takes seconds to minutes, see README)."""
+    from blocks.thesis.ch3 import equations
+
+    from ..engine import compile_diagram, simulate
 
     out = []
     for n in sizes:
-        d = diagram_for(n)
-        t0 = time.perf_counter()
-        res = simulate(d, T, dt, log_interval=T, signals=["robots.z", "robots.body"])
-        t_diag = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        x_np = numpy_loop(n, T, dt)
-        t_np = time.perf_counter() - t0
-        x_diag = np.concatenate([res["robots.z"][-1], res["robots.body"][-1]])
+        saved = equations.SYMBOLIC_MAX_ROBOTS
+        equations.SYMBOLIC_MAX_ROBOTS = saved if symbolic_max is None else symbolic_max
+        try:
+            d = diagram_for(n)
+        finally:
+            equations.SYMBOLIC_MAX_ROBOTS = saved
+        t_np, x_np = _timed(lambda: numpy_loop(n, T, dt))
+        finals = {}
+        times = {}
+        for backend in ("python", "c"):
+            if backend == "c":
+                build_s, compiled = _timed(lambda: compile_diagram(d, dt, backend="c"))
+                fused = compiled.native.fused if compiled.native is not None else []
+                first = bool(compiled.native is not None and compiled.native.built)
+            times[backend], res = _timed(lambda: simulate(d, T, dt, log_interval=T, signals=["robots.z", "robots.body"],
+                                                          backend=backend))
+            finals[backend] = np.concatenate([res["robots.z"][-1], res["robots.body"][-1]])
         steps = round(T / dt)
-        out.append(dict(N=n, T=T, dt=dt, steps=steps,
-                        diagram_us_per_robot_step=1e6 * t_diag / (n * steps),
+        out.append(dict(N=n, T=T, dt=dt, steps=steps, numpy_s=t_np, python_s=times["python"], c_s=times["c"],
+                        python_ratio=times["python"] / t_np, c_ratio=times["c"] / t_np,
+                        c_us_per_robot_step=1e6 * times["c"] / (n * steps),
                         numpy_us_per_robot_step=1e6 * t_np / (n * steps),
-                        ratio=t_diag / t_np, diagram_s=t_diag, numpy_s=t_np,
-                        max_state_difference=float(np.max(np.abs(x_diag - x_np)))))
+                        fused=fused, build_s=build_s, first_build=first,
+                        max_state_difference=float(np.max(np.abs(finals["c"] - x_np))),
+                        c_python_difference=float(np.max(np.abs(finals["c"] - finals["python"])))))
     return out
 
 
-def print_table(T: float = 10.0, sizes=(10, 100, 1000)) -> list[dict]:
-    rs = rows(T, sizes)
-    print(f"Formation (ADFOFTSMC, dynamic robots, random tree), T = {T:g} s, dt = 1 ms, RK4")
-    print(f"{'N':>6} {'diagram us/robot-step':>22} {'numpy us/robot-step':>20} {'ratio':>6} "
-          f"{'diagram s':>10} {'numpy s':>9} {'max |dx|':>10}")
+def print_table(T: float = 10.0, sizes=(10, 100, 1000), symbolic_max: int | None = None) -> list[dict]:
+    rs = rows(T, sizes, symbolic_max=symbolic_max)
+    print(f"Formation (ADFOFTSMC, dynamic robots, random tree), T = {T:g} s, dt = 1 ms, RK4; "
+          f"wall time relative to the hand-written numpy loop")
+    print(f"{'N':>5} {'numpy s':>8} {'Python s':>9} {'x numpy':>8} {'C s':>8} {'x numpy':>8} "
+          f"{'C us/robot-step':>16} {'C build s':>10} {'|C-numpy|':>10} {'|C-Py|':>8}  fused (C)")
     for r in rs:
-        print(f"{r['N']:>6} {r['diagram_us_per_robot_step']:>22.3f} {r['numpy_us_per_robot_step']:>20.3f} "
-              f"{r['ratio']:>6.2f} {r['diagram_s']:>10.2f} {r['numpy_s']:>9.2f} {r['max_state_difference']:>10.2e}")
+        build = f"{r['build_s']:.2f}" + ("" if r["first_build"] else " (cache)")
+        print(f"{r['N']:>5} {r['numpy_s']:>8.2f} {r['python_s']:>9.2f} {r['python_ratio']:>8.2f} {r['c_s']:>8.2f} "
+              f"{r['c_ratio']:>8.2f} {r['c_us_per_robot_step']:>16.3f} {build:>10} {r['max_state_difference']:>10.1e} "
+              f"{r['c_python_difference']:>8.1e}  {', '.join(r['fused']) or 'none'}")
+    print(f"(the robots and (3.8) have equations up to N = {symbolic_max or _max_robots()}; above it they run"
+          " numpy, and ADFOFTSMC is always Python: see README, Benchmarks)")
     return rs
 
 
-if __name__ == "__main__":
+def _max_robots() -> int:
+    from blocks.thesis.ch3 import equations
+
+    return equations.SYMBOLIC_MAX_ROBOTS
+
+
+if __name__ == "__main__":  # python -m diagrams.bench.formation [T [N,N,... [SYMBOLIC_MAX]]]
     import sys
 
-    print_table(float(sys.argv[1]) if len(sys.argv) > 1 else 10.0)
+    args = sys.argv[1:]
+    print_table(float(args[0]) if args else 10.0,
+                tuple(int(v) for v in args[1].split(",")) if len(args) > 1 else (10, 100, 1000),
+                int(args[2]) if len(args) > 2 else None)

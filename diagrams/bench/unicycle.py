@@ -125,11 +125,43 @@ def unicycle_rows(repeat: int = 3, t_end: float = 20.0):
     return rows
 
 
+def horizon_rows(horizons=(20.0, 200.0), repeat: int = 3) -> list[dict]:
+    """The C backend (a whole ``simulate`` call, logging every step) against the pure-Python loop
+    at each horizon, and the fixed cost: a one-step run (building the diagram, compiling it with
+    the fused C from the in-process cache, the first check, the result). The per-step costs are
+    the slopes between the horizons."""
+    diagram_run(0.01, backend="c")  # built (or loaded from the cache) before timing
+    fixed, _ = _best(lambda: diagram_run(1e-3, backend="c"), 5 * repeat)
+    out = []
+    for t_end in horizons:
+        c, _ = _best(lambda: diagram_run(t_end, backend="c"), repeat)
+        py, _ = _best(lambda: pure_python_loop(t_end), repeat if t_end <= 20.0 else 1)
+        out.append({"T": t_end, "steps": round(t_end / 1e-3), "c_seconds": c, "pure_python_seconds": py,
+                    "speedup": py / c, "fixed_seconds": fixed})
+    return out
+
+
 def print_table() -> None:
-    """Print the unicycle-loop table."""
+    """Print the unicycle-loop table, then the C backend against pure Python at two horizons."""
     rows = unicycle_rows()
     print("Unicycle tracking the unit circle, T = 20 s, RK4, dt = 1 ms (20000 steps), logging every step")
     print(f"{'way':34s} {'wall [s]':>9s} {'x pure-Py':>9s} {'final-state diff':>17s}")
     for r in rows:
         print(f"{r['way']:34s} {r['seconds']:9.3f} {r['ratio_to_pure_python']:9.2f} "
               f"{r['max_state_difference']:17.2e}")
+    try:
+        hs = horizon_rows()
+    except Exception as exc:  # noqa: BLE001 - no compiler: said above
+        print(f"(no C backend horizons: {exc})")
+        return
+    print()
+    print(f"C backend against the pure-Python loop (best of 3; fixed cost, a one-step run: "
+          f"{1e3 * hs[0]['fixed_seconds']:.2f} ms)")
+    print(f"{'T [s]':>7s} {'steps':>7s} {'C [s]':>8s} {'pure-Py [s]':>12s} {'C faster by':>12s}")
+    for h in hs:
+        print(f"{h['T']:7g} {h['steps']:7d} {h['c_seconds']:8.4f} {h['pure_python_seconds']:12.4f} {h['speedup']:11.1f}x")
+    a, b = hs[0], hs[-1]
+    if b["steps"] > a["steps"]:
+        per_c = (b["c_seconds"] - a["c_seconds"]) / (b["steps"] - a["steps"])
+        per_py = (b["pure_python_seconds"] - a["pure_python_seconds"]) / (b["steps"] - a["steps"])
+        print(f"per step (slope between the horizons): C {1e6 * per_c:.3f} us, pure Python {1e6 * per_py:.2f} us")

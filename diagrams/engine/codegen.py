@@ -139,10 +139,13 @@ class _Emitter:
         for sig in run.ext:
             off = src.sig_offset[sig]
             lines.append(f"S_[{off}:{off + self.c.signals[self.c.sig_index[sig]].size}] = {self.sig(*sig)}")
-        lines += [f"RUN{run.index}(t, *ARGS_)", "_v = S_.tolist()"]
+        lines.append(f"RUN{run.index}(t, *ARGS_)")
+        if not self.c.array_mode:  # lists of floats, as the Python blocks give them
+            lines.append("_v = S_.tolist()")
         for b, p in run.outs:
             off = src.sig_offset[(b, p)]
-            lines.append(f"{self.sig(b, p)} = _v[{off}:{off + self.c.blocks[b].output_port(p).size}]")
+            part = f"{off}:{off + self.c.blocks[b].output_port(p).size}"
+            lines.append(f"{self.sig(b, p)} = " + (f"S_[{part}].copy()" if self.c.array_mode else f"_v[{part}]"))
         return lines
 
     def with_runs(self, needed):
@@ -192,14 +195,15 @@ class _Emitter:
                     off = src.sig_offset[sig]
                     lines.append(f"S_[{off}:{off + c.signals[c.sig_index[sig]].size}] = {self.sig(*sig)}")
                 lines.append("DERIVATIVES_(t, *ARGS_)")
-            lines.append("_dx = DX_.tolist()")
+            if not c.array_mode:  # (in array mode the slices of DX_ are copied into dx below)
+                lines.append("_dx = DX_.tolist()")
         for b in c.state_slice:
             blk = c.blocks[b]
             if blk.n_states:
                 i = self.idx[b]
                 if b in fused:
                     a, e = c.state_slice[b]
-                    lines.append(f"d{i} = _dx[{a}:{e}]")
+                    lines.append(f"d{i} = DX_[{a}:{e}]" if c.array_mode else f"d{i} = _dx[{a}:{e}]")
                 else:
                     self.ns[f"der{i}"] = blk.derivatives
                     lines.append(f"d{i} = der{i}(t, {self.xs(b)}, {self.inputs_of(b)})")
