@@ -126,8 +126,8 @@ class Result:
         with path.open("w", newline="") as f:
             w = csv.writer(f)
             w.writerow(self.columns())
-            for row in table:
-                w.writerow([repr(float(v)) for v in row])
+            # Python floats: the csv module writes str(v), which is repr(v), the shortest text that reads back
+            w.writerows(table.tolist() if len(self.time) else [])
         return path
 
     @classmethod

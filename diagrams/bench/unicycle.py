@@ -147,7 +147,7 @@ def print_table() -> None:
     print("Unicycle tracking the unit circle, T = 20 s, RK4, dt = 1 ms (20000 steps), logging every step")
     print(f"{'way':34s} {'wall [s]':>9s} {'x pure-Py':>9s} {'final-state diff':>17s}")
     for r in rows:
-        print(f"{r['way']:34s} {r['seconds']:9.3f} {r['ratio_to_pure_python']:9.2f} "
+        print(f"{r['way']:34s} {r['seconds']:9.3f} {r['ratio_to_pure_python']:9.3f} "
               f"{r['max_state_difference']:17.2e}")
     try:
         hs = horizon_rows()
