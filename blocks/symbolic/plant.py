@@ -313,24 +313,15 @@ def exact_jacobian(f: sp.Matrix, wrt: list) -> sp.Matrix:
     column = {s: j for j, s in enumerate(wrt)}
     jac = sp.zeros(f.rows, len(wrt))
     for i, row in enumerate(f):  # sparse: only the symbols the entry contains (the others give 0)
-        row_real = row.xreplace(real)
         for s in sorted(row.free_symbols & column.keys(), key=column.get):
-            d = row_real.diff(real.get(s, s))
-            d = d.replace(lambda e: isinstance(e, sp.DiracDelta), lambda e: sp.S.Zero)
-            # sympy leaves d sign(a)/ds unevaluated where it cannot prove a real (a Piecewise inside): 0 a.e.
-            d = d.replace(lambda e: isinstance(e, sp.Derivative) and isinstance(e.expr, sp.sign), lambda e: sp.S.Zero)
-            d = d.replace(lambda e: isinstance(e, sp.Heaviside),
-                          lambda e: sp.Piecewise((sp.S.One, e.args[0] > 0), (sp.S.Zero, True)))
-            if d.has(sp.Derivative, sp.Subs):
-                found = next(iter(d.atoms(sp.Derivative, sp.Subs)))
-                raise ValueError(f"cannot differentiate row {i} with respect to {s} exactly: the derivative "
-                                 f"keeps {str(found)[:200]}")
-            jac[i, column[s]] = d.xreplace(back)
+            jac[i, column[s]] = _partial(row, s, real, back)
     return jac
 
 
 def _partial(expr, s, real: dict, back: dict):
-    """d expr / d s with every symbol real and the non-smooth derivatives taken almost everywhere."""
+    """d expr / d s with every symbol real (``real``: symbol -> real Dummy, ``back`` its inverse) and the
+    non-smooth derivatives taken almost everywhere; sympy leaves d sign(a)/ds unevaluated where it cannot
+    prove a real (a Piecewise inside): 0 a.e. as DiracDelta."""
     d = expr.xreplace(real).diff(real.get(s, s))
     d = d.replace(lambda e: isinstance(e, sp.DiracDelta), lambda e: sp.S.Zero)
     d = d.replace(lambda e: isinstance(e, sp.Derivative) and isinstance(e.expr, sp.sign), lambda e: sp.S.Zero)
