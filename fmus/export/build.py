@@ -57,7 +57,7 @@ def _run(command: list[str], what: str, plant: str) -> None:
     result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     if result.returncode != 0:
         tail = "\n".join(result.stdout.strip().splitlines()[-40:])
-        raise FMUBuildError(f"building the FMU binary of plant '{plant}' failed during {what} "
+        raise FMUBuildError(f"building the FMU binary of model '{plant}' failed during {what} "
                             f"(exit code {result.returncode}): {' '.join(command)}\n{tail}")
 
 

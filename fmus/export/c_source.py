@@ -91,7 +91,7 @@ def model_sources(system: SymbolicSystem, layout: Layout, has_cs: bool, has_me: 
         condition = c_expression(con.condition.xreplace(to_c))
         used = [(i, s) for i, s in enumerate(system.parameter_symbols) if s in con.condition.free_symbols]
         fmt = ", ".join(f"{s.name}=%.17g" for _, s in used)
-        text = f"plant '{system.name}': parameters violate {con.text} ({fmt}): {con.message}"
+        text = f"model '{system.name}': parameters violate {con.text} ({fmt}): {con.message}"
         args = "".join(f", p[{i}]" for i, _ in used)
         checks.append(f"    if (!({condition})) {{\n"
                       f"        snprintf(message, size, {_c_string(text.replace('%', '%%').replace('%%.17g', '%.17g'))}{args});\n"

@@ -108,13 +108,13 @@ def fmu_files(obj: Any, fmi_version: str = "2.0", interfaces: str | Iterable[str
     for label, value in (("start_time", start_time), ("stop_time", stop_time), ("step_size", step_size),
                          ("tolerance", tolerance)):
         if not math.isfinite(float(value)):
-            raise ValueError(f"plant '{system.name}': {label} must be finite, got {value!r}")
+            raise ValueError(f"model '{system.name}': {label} must be finite, got {value!r}")
     if not stop_time > start_time or not step_size > 0 or not tolerance > 0:
-        raise ValueError(f"plant '{system.name}': need stop_time > start_time, step_size > 0 and tolerance > 0 "
+        raise ValueError(f"model '{system.name}': need stop_time > start_time, step_size > 0 and tolerance > 0 "
                          f"(got {start_time}, {stop_time}, {step_size}, {tolerance})")
     internal = float(step_size if internal_step is None else internal_step)
     if not (internal > 0 and math.isfinite(internal)):
-        raise ValueError(f"plant '{system.name}': internal_step must be positive and finite, got {internal_step!r}")
+        raise ValueError(f"model '{system.name}': internal_step must be positive and finite, got {internal_step!r}")
     has_cs, has_me = "cs" in chosen, "me" in chosen
     layout = variable_layout(system, has_cs, internal)
     experiment = (float(start_time), float(stop_time), float(step_size), float(tolerance))
@@ -163,7 +163,7 @@ def export_fmu(obj: Any, path: str | os.PathLike, fmi_version: str = "2.0",
     files = fmu_files(system, fmi_version, interfaces, start_time=start_time, stop_time=stop_time,
                       step_size=step_size, tolerance=tolerance, internal_step=internal_step, timestamp=timestamp)
     if not path.parent.is_dir():
-        raise ValueError(f"cannot write the FMU of plant '{system.name}' to {path}: "
+        raise ValueError(f"cannot write the FMU of model '{system.name}' to {path}: "
                          f"directory {path.parent} does not exist")
     what = f"FMI {fmi_version} {'+'.join(i.upper() for i in resolve_interfaces(interfaces))} FMU of '{system.name}'"
     _LOG.info("generating the C sources and model description of the %s", what)

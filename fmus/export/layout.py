@@ -117,12 +117,12 @@ def variable_layout(system: SymbolicSystem, has_cs: bool, internal_step: float) 
         if v.name in seen:
             why = (" (reserved for the Co-Simulation step size)" if v.name == INTERNAL_STEP_NAME else
                    " (a state's start parameter has that name)" if v.vr >= vr_x0 else "")
-            raise ValueError(f"plant '{system.name}': the name '{v.name}' is used twice{why}")
+            raise ValueError(f"model '{system.name}': the name '{v.name}' is used twice{why}")
         seen[v.name] = v
     for v in out:
         if v.unit is not None:
             try:
                 base_units(v.unit)
             except ValueError as error:
-                raise ValueError(f"plant '{system.name}': variable '{v.name}': {error}") from None
+                raise ValueError(f"model '{system.name}': variable '{v.name}': {error}") from None
     return Layout(tuple(out), vr_x, vr_dx, vr_u, vr_y, vr_p, vr_x0, vr_xd, vr_h, vr_step)

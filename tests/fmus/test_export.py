@@ -629,7 +629,7 @@ def test_bad_input_gives_clear_value_errors(tmp_path):
         export_fmu("unicycle", tmp_path / "u.fmu", interfaces=(), binary=False)
     with pytest.raises(ValueError, match=r"directory .*missing does not exist"):
         export_fmu("unicycle", tmp_path / "missing" / "u.fmu", binary=False)
-    with pytest.raises(ValueError, match=r"plant 'toy': variable 'x': unit 'furlong': unknown unit symbol 'furlong'"):
+    with pytest.raises(ValueError, match=r"model 'toy': variable 'x': unit 'furlong': unknown unit symbol 'furlong'"):
         x = sp.Symbol("x")
         plant = SymbolicPlant("toy", "toy", [State(x, 0.0, "furlong")], [], [], [], [x])
         export_fmu(plant, tmp_path / "t.fmu", binary=False)

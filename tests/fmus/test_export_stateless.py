@@ -137,7 +137,7 @@ def test_what_the_exporter_refuses(tmp_path):
                           parameters=[SymbolicParameter(sp.Symbol("x_start"), 1.0)],
                           discrete_states=[State(x, 0.0)],
                           updates=[x], sample_time=0.1)
-    with pytest.raises(ValueError, match=r"plant 'clash': the name 'x_start' is used twice \(a state's start "
+    with pytest.raises(ValueError, match=r"model 'clash': the name 'x_start' is used twice \(a state's start "
                                          r"parameter has that name\)"):
         export_fmu(clash, tmp_path / "c.fmu", binary=False)
     assert list(tmp_path.iterdir()) == []

@@ -30,7 +30,7 @@ fmi2Status fmi2SetDebugLogging(fmi2Component comp, fmi2Boolean loggingOn, size_t
     INSTANCE_OR_ERROR(comp);
     for (i = 0; i < nCategories; i++)
         if (categories[i] == NULL || strcmp(categories[i], "logStatusError") != 0) {
-            rt_error(c, "plant '%s': unknown log category '%s'", MODEL_NAME, categories[i] ? categories[i] : "");
+            rt_error(c, "model '%s': unknown log category '%s'", MODEL_NAME, categories[i] ? categories[i] : "");
             return fmi2Error;
         }
     c->logging_on = loggingOn;
@@ -50,7 +50,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     if (problem != NULL) {
         if (functions != NULL && functions->logger != NULL)
             functions->logger(functions->componentEnvironment, instanceName, fmi2Error, "logStatusError",
-                              "plant '%s': %s", MODEL_NAME, problem);
+                              "model '%s': %s", MODEL_NAME, problem);
         return NULL;
     }
     c = rt_new(instanceName, fmuType == fmi2CoSimulation, loggingOn);
@@ -229,7 +229,7 @@ fmi2Status fmi2GetDerivatives(fmi2Component comp, fmi2Real derivatives[], size_t
 
 fmi2Status fmi2GetEventIndicators(fmi2Component comp, fmi2Real eventIndicators[], size_t ni) {
     INSTANCE_OR_ERROR(comp); (void)eventIndicators;
-    if (ni != 0) return (fmi2Status)rt_error(c, "plant '%s': the model has no event indicators", MODEL_NAME);
+    if (ni != 0) return (fmi2Status)rt_error(c, "model '%s': the model has no event indicators", MODEL_NAME);
     return fmi2OK;
 }
 

@@ -28,7 +28,7 @@ fmi3Status fmi3SetDebugLogging(fmi3Instance instance, fmi3Boolean loggingOn, siz
     INSTANCE_OR_ERROR(instance);
     for (i = 0; i < nCategories; i++)
         if (categories[i] == NULL || strcmp(categories[i], "logStatusError") != 0) {
-            rt_error(c, "plant '%s': unknown log category '%s'", MODEL_NAME, categories[i] ? categories[i] : "");
+            rt_error(c, "model '%s': unknown log category '%s'", MODEL_NAME, categories[i] ? categories[i] : "");
             return fmi3Error;
         }
     c->logging_on = loggingOn;
@@ -44,7 +44,7 @@ static fmi3Instance instantiate(fmi3String instanceName, fmi3String token, int i
         problem = "the instantiationToken does not match the one this binary was built with";
     if (problem != NULL) {
         if (logMessage != NULL) {
-            snprintf(message, sizeof message, "plant '%s': %s", MODEL_NAME, problem);
+            snprintf(message, sizeof message, "model '%s': %s", MODEL_NAME, problem);
             logMessage(environment, fmi3Error, "logStatusError", message);
         }
         return NULL;
@@ -136,7 +136,7 @@ fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference valueR
                           size_t nValueReferences, fmi3Float64 values[], size_t nValues) {
     INSTANCE_OR_ERROR(instance);
     if (nValues != nValueReferences)
-        return (fmi3Status)rt_error(c, "plant '%s': nValues (%u) != nValueReferences (%u) for scalar variables",
+        return (fmi3Status)rt_error(c, "model '%s': nValues (%u) != nValueReferences (%u) for scalar variables",
                                     MODEL_NAME, (unsigned)nValues, (unsigned)nValueReferences);
     return (fmi3Status)rt_get_real(c, valueReferences, nValueReferences, values);
 }
@@ -146,7 +146,7 @@ fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference valueR
     INSTANCE_OR_ERROR(instance);
     REQUIRE("fmi3SetFloat64", ALIVE);
     if (nValues != nValueReferences)
-        return (fmi3Status)rt_error(c, "plant '%s': nValues (%u) != nValueReferences (%u) for scalar variables",
+        return (fmi3Status)rt_error(c, "model '%s': nValues (%u) != nValueReferences (%u) for scalar variables",
                                     MODEL_NAME, (unsigned)nValues, (unsigned)nValueReferences);
     return (fmi3Status)rt_set_real(c, valueReferences, nValueReferences, values);
 }
@@ -248,7 +248,7 @@ fmi3Status fmi3GetDirectionalDerivative(fmi3Instance instance, const fmi3ValueRe
                                         size_t nSensitivity) {
     INSTANCE_OR_ERROR(instance);
     if (nSeed != nKnowns || nSensitivity != nUnknowns)
-        return (fmi3Status)rt_error(c, "plant '%s': directional derivative needs nSeed == nKnowns and "
+        return (fmi3Status)rt_error(c, "model '%s': directional derivative needs nSeed == nKnowns and "
                                        "nSensitivity == nUnknowns", MODEL_NAME);
     return (fmi3Status)rt_derivative(c, unknowns, nUnknowns, knowns, nKnowns, seed, sensitivity, 0);
 }
@@ -258,7 +258,7 @@ fmi3Status fmi3GetAdjointDerivative(fmi3Instance instance, const fmi3ValueRefere
                                     size_t nSeed, fmi3Float64 sensitivity[], size_t nSensitivity) {
     INSTANCE_OR_ERROR(instance);
     if (nSeed != nUnknowns || nSensitivity != nKnowns)
-        return (fmi3Status)rt_error(c, "plant '%s': adjoint derivative needs nSeed == nUnknowns and "
+        return (fmi3Status)rt_error(c, "model '%s': adjoint derivative needs nSeed == nUnknowns and "
                                        "nSensitivity == nKnowns", MODEL_NAME);
     return (fmi3Status)rt_derivative(c, unknowns, nUnknowns, knowns, nKnowns, seed, sensitivity, 1);
 }
@@ -381,7 +381,7 @@ fmi3Status fmi3GetContinuousStateDerivatives(fmi3Instance instance, fmi3Float64 
 fmi3Status fmi3GetEventIndicators(fmi3Instance instance, fmi3Float64 eventIndicators[], size_t nEventIndicators) {
     INSTANCE_OR_ERROR(instance); (void)eventIndicators;
     if (nEventIndicators != 0)
-        return (fmi3Status)rt_error(c, "plant '%s': the model has no event indicators", MODEL_NAME);
+        return (fmi3Status)rt_error(c, "model '%s': the model has no event indicators", MODEL_NAME);
     return fmi3OK;
 }
 

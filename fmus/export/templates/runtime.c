@@ -80,7 +80,7 @@ static int rt_error(Instance *c, const char *format, ...) {
 
 static int rt_allowed(Instance *c, const char *function, unsigned phases) {
     if (phases & IN(c->phase)) return 1;
-    rt_error(c, "plant '%s': %s must not be called in %s", MODEL_NAME, function, phase_names[c->phase]);
+    rt_error(c, "model '%s': %s must not be called in %s", MODEL_NAME, function, phase_names[c->phase]);
     return 0;
 }
 
@@ -175,7 +175,7 @@ static int rt_get_real(Instance *c, const unsigned *vr, size_t n, double *value)
     size_t i;
     int need_update = 0;
     for (i = 0; i < n; i++) {
-        if (vr[i] >= N_VR) return rt_error(c, "plant '%s': unknown value reference %u", MODEL_NAME, vr[i]);
+        if (vr[i] >= N_VR) return rt_error(c, "model '%s': unknown value reference %u", MODEL_NAME, vr[i]);
         if (vr[i] >= VR_DX && vr[i] < VR_U) need_update = 1;
         if (vr[i] >= VR_Y && vr[i] < VR_P) need_update = 1;
         if (vr[i] >= VR_H && vr[i] < VR_H + NH) need_update = 1;
@@ -194,40 +194,40 @@ static int rt_set_real(Instance *c, const unsigned *vr, size_t n, const double *
         unsigned r = vr[i];
         double x = value[i];
         int positive = 0, tunable;
-        if (r >= N_VR) return rt_error(c, "plant '%s': unknown value reference %u", MODEL_NAME, r);
+        if (r >= N_VR) return rt_error(c, "model '%s': unknown value reference %u", MODEL_NAME, r);
 #if MODEL_HAS_CS
         positive = (r == VR_STEP);
 #endif
         tunable = positive || (r >= VR_P && r < VR_X0);
         if (r >= VR_X && r < VR_DX) {
             if (c->phase != PH_INSTANTIATED && c->phase != PH_INIT)
-                return rt_error(c, "plant '%s': the start value of state '%s' can only be set before the end of "
+                return rt_error(c, "model '%s': the start value of state '%s' can only be set before the end of "
                                    "initialization (then use SetContinuousStates)", MODEL_NAME, model_names[r]);
         } else if (r >= VR_U && r < VR_Y) {
             /* inputs can be set at any time */
         } else if (r >= VR_X0 && r < VR_XD) {
             int k = (int)(r - VR_X0);
             if (c->phase != PH_INSTANTIATED && c->phase != PH_INIT)
-                return rt_error(c, "plant '%s': the fixed parameter '%s' can only be set before the end of "
+                return rt_error(c, "model '%s': the fixed parameter '%s' can only be set before the end of "
                                    "initialization", MODEL_NAME, model_names[r]);
             if (!isfinite(x))
-                return rt_error(c, "plant '%s': parameter '%s' = %g is not finite", MODEL_NAME, model_names[r], x);
+                return rt_error(c, "model '%s': parameter '%s' = %g is not finite", MODEL_NAME, model_names[r], x);
             c->s.v[k < NX ? VR_X + k : VR_XD + (k - NX)] = x;  /* the start parameter sets its state */
         } else if (r >= VR_XD && r < VR_H + NH) {
             if (c->phase != PH_INSTANTIATED && c->phase != PH_INIT)
-                return rt_error(c, "plant '%s': the start value of '%s' can only be set before the end of "
+                return rt_error(c, "model '%s': the start value of '%s' can only be set before the end of "
                                    "initialization", MODEL_NAME, model_names[r]);
         } else if (tunable) {
             if (c->phase == PH_CONT)
-                return rt_error(c, "plant '%s': tunable parameter '%s' can only be changed in Event Mode, "
+                return rt_error(c, "model '%s': tunable parameter '%s' can only be changed in Event Mode, "
                                    "not in Continuous-Time Mode", MODEL_NAME, model_names[r]);
             if (!(x >= model_min[r] && x <= model_max[r]) || (positive && !(x > 0.0)))
-                return rt_error(c, "plant '%s': parameter '%s' = %.17g%s is outside its range [%g, %g]%s",
+                return rt_error(c, "model '%s': parameter '%s' = %.17g%s is outside its range [%g, %g]%s",
                                 MODEL_NAME, model_names[r], x, model_units[r], model_min[r], model_max[r],
                                 model_units[r]);
             c->s.params_checked = 0;
         } else {
-            return rt_error(c, "plant '%s': variable '%s' (value reference %u) cannot be set", MODEL_NAME,
+            return rt_error(c, "model '%s': variable '%s' (value reference %u) cannot be set", MODEL_NAME,
                             model_names[r], r);
         }
         c->s.v[r] = x;
@@ -240,7 +240,7 @@ static int rt_states_finite(Instance *c) {
     int i;
     for (i = 0; i < NX; i++)
         if (!isfinite(c->s.v[VR_X + i]))
-            return rt_error(c, "plant '%s': state '%s' is not finite (%g) at t = %.17g", MODEL_NAME,
+            return rt_error(c, "model '%s': state '%s' is not finite (%g) at t = %.17g", MODEL_NAME,
                             model_names[VR_X + i], c->s.v[VR_X + i], c->s.v[VR_TIME]);
     return ST_OK;
 }
@@ -279,7 +279,7 @@ static int rt_do_step(Instance *c, double t, double H) {
     double cur = t, tk;
 #endif
     if (!(H >= 0.0) || !isfinite(H))
-        return rt_error(c, "plant '%s': communication step size %g must be finite and >= 0", MODEL_NAME, H);
+        return rt_error(c, "model '%s': communication step size %g must be finite and >= 0", MODEL_NAME, H);
     if (rt_check_parameters(c) != ST_OK) return ST_ERROR;
     v[VR_TIME] = t;
 #if HAS_CLOCK
@@ -322,11 +322,11 @@ static int rt_derivative(Instance *c, const unsigned *unknowns, size_t n_unknown
     size_t i, j;
     for (i = 0; i < n_unknowns; i++)
         if (unknowns[i] >= N_VR || rt_row(unknowns[i]) < 0)
-            return rt_error(c, "plant '%s': unknown %u of a directional derivative is not a state derivative "
+            return rt_error(c, "model '%s': unknown %u of a directional derivative is not a state derivative "
                                "or an output", MODEL_NAME, unknowns[i]);
     for (j = 0; j < n_knowns; j++)
         if (knowns[j] >= N_VR || rt_col(knowns[j]) < 0)
-            return rt_error(c, "plant '%s': known %u of a directional derivative is not a state or an input",
+            return rt_error(c, "model '%s': known %u of a directional derivative is not a state or an input",
                             MODEL_NAME, knowns[j]);
     if (rt_check_parameters(c) != ST_OK) return ST_ERROR;
     rt_refresh(c);
@@ -353,7 +353,7 @@ static int rt_get_state(Instance *c, void **state) {
     Snapshot *s = (Snapshot *)*state;
     if (s == NULL) {
         s = (Snapshot *)malloc(sizeof(Snapshot));
-        if (s == NULL) return rt_error(c, "plant '%s': out of memory for an FMU state", MODEL_NAME);
+        if (s == NULL) return rt_error(c, "model '%s': out of memory for an FMU state", MODEL_NAME);
     }
     *s = c->s;
     *state = s;
@@ -361,7 +361,7 @@ static int rt_get_state(Instance *c, void **state) {
 }
 
 static int rt_set_state(Instance *c, const void *state) {
-    if (state == NULL) return rt_error(c, "plant '%s': FMU state is NULL", MODEL_NAME);
+    if (state == NULL) return rt_error(c, "model '%s': FMU state is NULL", MODEL_NAME);
     c->s = *(const Snapshot *)state;
     return ST_OK;
 }
@@ -376,9 +376,9 @@ static int rt_free_state(void **state) {
 
 static int rt_serialize(Instance *c, const void *state, unsigned char *bytes, size_t size) {
     unsigned header[2];
-    if (state == NULL) return rt_error(c, "plant '%s': FMU state is NULL", MODEL_NAME);
+    if (state == NULL) return rt_error(c, "model '%s': FMU state is NULL", MODEL_NAME);
     if (size != SERIAL_SIZE)
-        return rt_error(c, "plant '%s': serialized FMU state needs %u bytes, got %u", MODEL_NAME,
+        return rt_error(c, "model '%s': serialized FMU state needs %u bytes, got %u", MODEL_NAME,
                         (unsigned)SERIAL_SIZE, (unsigned)size);
     header[0] = SNAPSHOT_MAGIC;
     header[1] = N_VR;
@@ -390,35 +390,35 @@ static int rt_serialize(Instance *c, const void *state, unsigned char *bytes, si
 static int rt_deserialize(Instance *c, const unsigned char *bytes, size_t size, void **state) {
     unsigned header[2];
     if (size != SERIAL_SIZE)
-        return rt_error(c, "plant '%s': serialized FMU state has %u bytes, expected %u", MODEL_NAME,
+        return rt_error(c, "model '%s': serialized FMU state has %u bytes, expected %u", MODEL_NAME,
                         (unsigned)size, (unsigned)SERIAL_SIZE);
     memcpy(header, bytes, sizeof header);
     if (header[0] != SNAPSHOT_MAGIC || header[1] != N_VR)
-        return rt_error(c, "plant '%s': serialized FMU state does not belong to this model", MODEL_NAME);
+        return rt_error(c, "model '%s': serialized FMU state does not belong to this model", MODEL_NAME);
     if (*state == NULL) {
         *state = malloc(sizeof(Snapshot));
-        if (*state == NULL) return rt_error(c, "plant '%s': out of memory for an FMU state", MODEL_NAME);
+        if (*state == NULL) return rt_error(c, "model '%s': out of memory for an FMU state", MODEL_NAME);
     }
     memcpy(*state, bytes + sizeof header, sizeof(Snapshot));
     return ST_OK;
 }
 
 static int rt_set_states(Instance *c, const double *x, size_t n) {
-    if (n != NX) return rt_error(c, "plant '%s': %u continuous states given, the model has %d", MODEL_NAME,
+    if (n != NX) return rt_error(c, "model '%s': %u continuous states given, the model has %d", MODEL_NAME,
                                  (unsigned)n, NX);
     if (NX > 0) memcpy(c->s.v + VR_X, x, NX * sizeof(double));
     return ST_OK;
 }
 
 static int rt_get_states(Instance *c, double *x, size_t n) {
-    if (n != NX) return rt_error(c, "plant '%s': %u continuous states requested, the model has %d", MODEL_NAME,
+    if (n != NX) return rt_error(c, "model '%s': %u continuous states requested, the model has %d", MODEL_NAME,
                                  (unsigned)n, NX);
     if (NX > 0) memcpy(x, c->s.v + VR_X, NX * sizeof(double));
     return ST_OK;
 }
 
 static int rt_get_derivatives(Instance *c, double *dx, size_t n) {
-    if (n != NX) return rt_error(c, "plant '%s': %u derivatives requested, the model has %d", MODEL_NAME,
+    if (n != NX) return rt_error(c, "model '%s': %u derivatives requested, the model has %d", MODEL_NAME,
                                  (unsigned)n, NX);
     if (rt_check_parameters(c) != ST_OK) return ST_ERROR;
     rt_update(c);
@@ -428,7 +428,7 @@ static int rt_get_derivatives(Instance *c, double *dx, size_t n) {
 
 static int rt_get_nominals(Instance *c, double *nominals, size_t n) {
     size_t i;
-    if (n != NX) return rt_error(c, "plant '%s': %u nominals requested, the model has %d", MODEL_NAME,
+    if (n != NX) return rt_error(c, "model '%s': %u nominals requested, the model has %d", MODEL_NAME,
                                  (unsigned)n, NX);
     for (i = 0; i < n; i++) nominals[i] = 1.0;
     return ST_OK;
@@ -461,11 +461,11 @@ static int rt_event_update(Instance *c, int *next_time_defined, double *next_tim
 
 static int rt_no_variables(Instance *c, const char *type, size_t n) {
     if (n == 0) return ST_OK;
-    return rt_error(c, "plant '%s': the model has no variables of type %s", MODEL_NAME, type);
+    return rt_error(c, "model '%s': the model has no variables of type %s", MODEL_NAME, type);
 }
 
 static int rt_unsupported(Instance *c, const char *function) {
-    return rt_error(c, "plant '%s': %s is not supported by this FMU", MODEL_NAME, function);
+    return rt_error(c, "model '%s': %s is not supported by this FMU", MODEL_NAME, function);
 }
 
 #define INSTANCE_OR_ERROR(comp) \
