@@ -165,7 +165,8 @@ class _Composer:
         uses_time = any(e.has(self.time) for e in derivs + updates + held_values + [e for o in outputs
                                                                                   for e in o.expressions])
         try:
-            return SymbolicSystem(name, f"diagram {diagram.name or name}: {len(self.models)} blocks composed",
+            parts = "; ".join(f"{b}: {model.description}" for b, (_, model, _) in self.models.items())
+            return SymbolicSystem(name, f"{diagram.name or name}, {len(self.models)} blocks composed ({parts})",
                                   states=states, derivatives=derivs, inputs=self.inputs, outputs=outputs,
                                   parameters=params, discrete_states=dstates, updates=updates, held=held,
                                   held_values=held_values, sample_time=clock[0], offset=clock[1],
