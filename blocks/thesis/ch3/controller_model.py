@@ -58,7 +58,11 @@ _GAIN_TEXT = {"kp": ("1/s2", "SOCA position gain"), "kv": ("1/s", "SOCA velocity
 
 
 def _sgn(S, phi):
-    return sp.sign(S) if phi is None else sp.Min(sp.Max(S / phi, -1), 1)
+    # unevaluated: sympy's sign/Abs/Min/Max of a long sum (ADFOFTSMC's S holds the 2 n_exp SOE terms)
+    # query its assumptions for seconds, to find nothing to simplify
+    if phi is None:
+        return sp.sign(S, evaluate=False)
+    return sp.Min(sp.Max(S / phi, -1, evaluate=False), 1, evaluate=False)
 
 
 @functools.cache
@@ -130,15 +134,17 @@ def controller_model(law: str, n: int, edges: tuple, pins: tuple, inverse: tuple
                    for m, s in enumerate(group)]
         params.append(SymbolicParameter(loc, 0.0, None, description="last-step weight h^-alpha / Gamma(2 - alpha)"))
         d = [ei - pc for ei, pc in zip(e, prev)]
-        dae = [started * (loc * dc + sum((wm * Um for wm, Um in zip(w, Uc)), sp.S.Zero)) for dc, Uc in zip(d, U)]
-        S = [dc + a1 * ei + a2 * sp.sign(ei) * sp.Abs(ei) ** beta for dc, ei in zip(dae, e)]
-        eq = [-a1 * edi - a2 * (beta * sp.Max(sp.Abs(ei), eps) ** (beta - 1) * edi) for ei, edi in zip(e, ed)]
+        dae = [started * (loc * dc + sp.Add(*(wm * Um for wm, Um in zip(w, Uc)))) for dc, Uc in zip(d, U)]
+        sign, mag = [sp.sign(ei, evaluate=False) for ei in e], [sp.Abs(ei, evaluate=False) for ei in e]
+        S = [dc + a1 * ei + a2 * si * ai ** beta for dc, ei, si, ai in zip(dae, e, sign, mag)]
+        eq = [-a1 * edi - a2 * (beta * sp.Max(ai, eps, evaluate=False) ** (beta - 1) * edi)
+              for ai, edi in zip(mag, ed)]
         sw = [Ki * _sgn(Si, phi) for Ki, Si in zip(K, S)]
         if switching == "inverse":
             u = solve([qi - si for qi, si in zip(eq, sw)])
         else:
             u = [ui - si for ui, si in zip(solve(eq), sw)]
-        A = [sp.Abs(Si) for Si in S]
+        A = [sp.Abs(Si, evaluate=False) for Si in S]
         if coupling == "inverse":
             A = _apply(M, A, n)
         elif coupling == "thesis":
