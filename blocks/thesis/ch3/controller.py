@@ -68,7 +68,9 @@ class FormationController(SymbolicBlock):
     ``law``: ``"SOCA"`` (:func:`~blocks.thesis.ch3.laws.soca`, kp, kv),
     ``"DSMC"`` (:func:`~blocks.thesis.ch3.laws.dsmc_command`, lam, k),
     ``"ADFOFTSMC"`` ((3.18)-(3.25): alpha1, alpha2, beta1, beta2, alpha, gamma,
-    switching, coupling, factor, eps, boundary_layer, bound0).
+    switching, coupling, factor, eps, boundary_layer, bound0; ``D^alpha e`` by
+    :func:`~blocks.operators.fractional.fractional_operator` (``fractional_method``,
+    ``definition``, ``fractional_options`` such as the SOE's ``t_max`` and ``tol``)).
 
     Inputs: ``z``, ``v`` (2N, the followers' broadcast states), ``z_leader``,
     ``v_leader``, ``u_leader`` (2 each). Outputs: ``u`` (2N commanded head
@@ -83,7 +85,7 @@ class FormationController(SymbolicBlock):
                  switching: Literal["inverse", "thesis"] = "inverse",
                  coupling: Literal["identity", "inverse", "thesis"] = "identity", factor: float = 1.0,
                  eps: float = 1e-6, boundary_layer: float = 0.0, fractional_method: str = "soe",
-                 definition: str = "caputo"):
+                 definition: str = "caputo", fractional_options: dict | None = None):
         if not isinstance(graph, CommunicationGraph):
             raise BlockError(f"FormationController: graph must be a CommunicationGraph, got {type(graph).__name__}")
         if law not in CONTROLLERS:
@@ -124,8 +126,14 @@ class FormationController(SymbolicBlock):
         self._LBT = self.LB.T.tocsr() if coupling == "thesis" else None
         self.alpha = float(alpha)
         self.fractional_method, self.definition = fractional_method, definition
-        self._dop = (fractional_operator(self.alpha, self.sample_time, method=fractional_method,
-                                         definition=definition) if law == "ADFOFTSMC" else None)
+        self._dop = None
+        if law == "ADFOFTSMC":
+            try:
+                self._dop = fractional_operator(self.alpha, self.sample_time, method=fractional_method,
+                                                definition=definition, **(fractional_options or {}))
+            except (TypeError, ValueError) as exc:
+                raise BlockError(f"FormationController ({law}): D^alpha ({fractional_method!r}, "
+                                 f"fractional_options={fractional_options!r}): {exc}") from None
         self.bound0 = float(bound0)
         self.n_dstates = 2 * N if law == "ADFOFTSMC" else 0
         self.set_ports(
@@ -138,9 +146,13 @@ class FormationController(SymbolicBlock):
                      Port("bound", 2 * N, None, "switching gain Delta_hat")])
         self._S = np.zeros((N, 2))
         self.model = None
-        if law != "ADFOFTSMC" and wants_equations(N):
+        if wants_equations(N) and (law != "ADFOFTSMC" or self._soe_model()):
             ports = (list(self.inputs), list(self.outputs))
-            super().__init__(self._model(), **self.model_parameters())
+            n_exp = len(self._dop._w) if law == "ADFOFTSMC" else 0
+            x0 = None
+            if law == "ADFOFTSMC":  # K = bound0, then the previous samples, SOE histories, flag: 0
+                x0 = np.concatenate([np.full(2 * N, self.bound0), np.zeros(2 * N * (n_exp + 1) + 1)])
+            super().__init__(self._model(n_exp), x0, **self.model_parameters())
             # the outputs' feedthrough as today (all inputs): the model's, read off the a.e.
             # Jacobian, misses the dependence through sign(S) (d sign/dS = 0 a.e.)
             declared_ports(self, *ports, keep_feedthrough=False)
@@ -154,6 +166,13 @@ class FormationController(SymbolicBlock):
         inv = self.inverse()
         inverse = tuple((i, j) for i in range(N) for j in range(N) if inv is not None and inv[i, j] != 0)
         return edges, pins, inverse
+
+    def _soe_model(self) -> bool:
+        """True when D^alpha e is the streamed Caputo fast L1 rule the model writes as states
+        (``fractional_method="soe"``, ``definition="caputo"``, 0 < alpha < 1)."""
+        d = self._dop
+        return (self.fractional_method == "soe" and self.definition == "caputo" and 0.0 < self.alpha < 1.0
+                and d.kernel is not None)
 
     def inverse(self):
         """``(L + B)^{-1}`` as today's sparse LU gives it (None for SOCA: not used)."""
