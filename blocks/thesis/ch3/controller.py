@@ -145,6 +145,7 @@ class FormationController(SymbolicBlock):
                      Port("S", 2 * N, None, "sliding surface"),
                      Port("bound", 2 * N, None, "switching gain Delta_hat")])
         self._S = np.zeros((N, 2))
+        self._memo = None
         self.model = None
         if wants_equations(N) and (law != "ADFOFTSMC" or self._soe_model()):
             ports = (list(self.inputs), list(self.outputs))
@@ -153,6 +154,10 @@ class FormationController(SymbolicBlock):
             if law == "ADFOFTSMC":  # K = bound0, then the previous samples, SOE histories, flag: 0
                 x0 = np.concatenate([np.full(2 * N, self.bound0), np.zeros(2 * N * (n_exp + 1) + 1)])
             super().__init__(self._model(n_exp), x0, **self.model_parameters())
+            if law == "ADFOFTSMC":  # the SOE numbers of the numpy fast path
+                d, self._n_exp = self._dop, n_exp
+                self._soe_w, self._soe_loc = np.asarray(d._w, float), float(d._loc)
+                self._soe_g, self._soe_q = np.asarray(d._e, float)[None, :], np.asarray(d._q0, float)[None, :]
             # the outputs' feedthrough as today (all inputs): the model's, read off the a.e.
             # Jacobian, misses the dependence through sign(S) (d sign/dS = 0 a.e.)
             declared_ports(self, *ports, keep_feedthrough=False)
@@ -225,6 +230,7 @@ class FormationController(SymbolicBlock):
         if self._dop is not None:
             self._dop.reset()
         self._S = np.zeros((self.N, 2))
+        self._memo = None
 
     # -- the law ------------------------------------------------------------------
     def errors(self, z, v, zl, vl):
@@ -240,12 +246,12 @@ class FormationController(SymbolicBlock):
 
     def compute_outputs(self, t, xd, u):
         if self.model is not None:
+            if self.law == "ADFOFTSMC":
+                e, ed, ul, S, K = self._soe_surface(xd, u)[:5]
+                return self._adfoftsmc(e, ed, ul, K, S).ravel(), e.ravel().copy(), S.ravel().copy(), K.ravel().copy()
             return SymbolicBlock.compute_outputs(self, t, xd, u)
         N, g = self.N, self.gains
-        z = np.asarray(u[0], dtype=float).reshape(N, 2)
-        v = np.asarray(u[1], dtype=float).reshape(N, 2)
-        zl, vl, ul = (np.asarray(a, dtype=float) for a in u[2:5])
-        e, ed = self.errors(z, v, zl, vl)
+        e, ed, ul = self._bus(u)
         if self.law == "SOCA":
             out = cl.soca(e, ed, kp=g["kp"], kv=g["kv"])
             S = np.zeros_like(e)
@@ -257,28 +263,74 @@ class FormationController(SymbolicBlock):
             K = np.full_like(e, g["k"])
         else:
             K = np.asarray(xd, dtype=float).reshape(N, 2)
-            dae = self._dop.step(e)
-            S = cl.adfoftsmc_surface(e, dae, alpha1=g["alpha1"], alpha2=g["alpha2"], beta1=g["beta1"],
-                                     beta2=g["beta2"])
-            kw = dict(alpha1=g["alpha1"], alpha2=g["alpha2"], beta1=g["beta1"], beta2=g["beta2"],
-                      eps=g["eps"], boundary_layer=g["boundary_layer"])
-            if g["switching"] == "inverse":
-                out = self._solve(cl.adfoftsmc_command(e, ed, S, K, **kw), ul)
-            else:
-                out = self._solve(cl.adfoftsmc_command(e, ed, S, 0.0 * K, **kw), ul)
-                out = out - K * cl.saturated_sign(S, g["boundary_layer"])
+            S = self._surface(e, self._dop.step(e))
+            out = self._adfoftsmc(e, ed, ul, K, S)
             self._S = S
         return out.ravel(), e.ravel(), S.ravel(), np.array(K, dtype=float).ravel()
 
     def update(self, t, xd, u):
         if self.model is not None:
+            if self.law == "ADFOFTSMC":
+                e, _, _, S, K, d, s = self._soe_surface(xd, u)
+                N, n = self.N, self._n_exp
+                U = np.asarray(xd[4 * N:4 * N + 2 * N * n], dtype=float).reshape(2 * N, n)
+                U = self._soe_g * U + self._soe_q * (s * d).reshape(2 * N, 1)
+                return np.concatenate([K.ravel() + self.sample_time * self._rate(S).ravel(), e.ravel(),
+                                       U.ravel(), [1.0]])
             return self._f(t, xd, self._flat(u), self.params_values)
-        g = self.gains
         K = np.asarray(xd, dtype=float)
-        A = np.abs(self._S)
+        return K + self.sample_time * self._rate(self._S).ravel()
+
+    # -- the pieces of the numpy paths ------------------------------------------------
+    def _bus(self, u):
+        N = self.N
+        z = np.asarray(u[0], dtype=float).reshape(N, 2)
+        v = np.asarray(u[1], dtype=float).reshape(N, 2)
+        zl, vl, ul = (np.asarray(a, dtype=float) for a in u[2:5])
+        return (*self.errors(z, v, zl, vl), ul)
+
+    def _surface(self, e, dae):
+        """(3.18): S from e and ``D^alpha e``."""
+        g = self.gains
+        return cl.adfoftsmc_surface(e, dae, alpha1=g["alpha1"], alpha2=g["alpha2"], beta1=g["beta1"],
+                                    beta2=g["beta2"])
+
+    def _adfoftsmc(self, e, ed, ul, K, S):
+        """(3.21)-(3.22)/(3.25): the command u from the surface S."""
+        g = self.gains
+        kw = dict(alpha1=g["alpha1"], alpha2=g["alpha2"], beta1=g["beta1"], beta2=g["beta2"],
+                  eps=g["eps"], boundary_layer=g["boundary_layer"])
+        if g["switching"] == "inverse":
+            out = self._solve(cl.adfoftsmc_command(e, ed, S, K, **kw), ul)
+        else:
+            out = self._solve(cl.adfoftsmc_command(e, ed, S, 0.0 * K, **kw), ul)
+            out = out - K * cl.saturated_sign(S, g["boundary_layer"])
+        return out
+
+    def _rate(self, S):
+        """dDelta_hat/dt of (3.24): factor gamma A(|S|)."""
+        g = self.gains
+        A = np.abs(S)
         if g["coupling"] == "inverse":
             A = self._lu.solve(A)
         elif g["coupling"] == "thesis":
             A = self.LB @ A
-        rate = g["factor"] * g["gamma"] * A
-        return K + self.sample_time * rate.ravel()
+        return g["factor"] * g["gamma"] * A
+
+    def _soe_surface(self, xd, u):
+        """ADFOFTSMC's surface on the model's state layout ``[K, p, U, s]`` (see controller_model):
+        the numpy fast path of its equations (the model's own functions are the C backend's).
+        Returns e, de, u_n, S, K (N x 2 but u_n), ``e - p`` and the flag ``s``."""
+        N, n = self.N, self._n_exp
+        xd = np.asarray(xd, dtype=float)
+        uu = [np.asarray(a, dtype=float) for a in u]
+        key = b"".join([xd.tobytes(), *(a.tobytes() for a in uu)])
+        if self._memo is not None and self._memo[0] == key:  # a hit's update, after its outputs
+            return self._memo[1]
+        e, ed, ul = self._bus(uu)
+        K, p = xd[:2 * N].reshape(N, 2), xd[2 * N:4 * N].reshape(N, 2)
+        U, s = xd[4 * N:4 * N + 2 * N * n].reshape(2 * N, n), xd[-1]
+        d = e - p
+        S = self._surface(e, s * (self._soe_loc * d + (U @ self._soe_w).reshape(N, 2)))
+        self._memo = (key, (e, ed, ul, S, K.copy(), d, s))
+        return self._memo[1]
