@@ -32,12 +32,20 @@ Readings (see also blocks.thesis.ch3.laws):
   the sample time, ``Delta_hat(0) = 0`` by default.
 
 Equations: :func:`blocks.thesis.ch3.controller_model.controller_model` writes all three laws
-as one discrete symbolic model for a given graph. SOCA and DSMC (N <= SYMBOLIC_MAX_ROBOTS) run
-from it (a :class:`~blocks.symbolic.SymbolicBlock`; one discrete flag state, since a sampled
-model needs one). ADFOFTSMC keeps the numpy path below (``model`` is None): its model has
-``2N (n_exp + 2) + 1`` discrete states (541 for the hexagon, n_exp = 52 SOE exponentials) and
-building the block from it (exact Jacobians, lambdify) takes over a minute for N = 5; the
-model is not yet tied to this path by a test (to do: compare at small N and a short SOE).
+as one discrete symbolic model for a given graph, and for N <= SYMBOLIC_MAX_ROBOTS the block is
+built from it (a :class:`~blocks.symbolic.SymbolicBlock`; SOCA and DSMC with one discrete flag
+state, since a sampled model needs one). ADFOFTSMC's model holds ``D^alpha e`` (the Caputo SOE
+rule, ``fractional_method="soe"``) as ``2N (n_exp + 2) + 1`` discrete states (541 for the
+hexagon, n_exp = 52): the bounds ``K``, the previous samples ``p``, the SOE histories ``U`` and
+a flag. Its model builds in about 0.7 s at N = 5; the C backend fuses it where the whole
+diagram is symbolic (the hexagon with its noise block, a Python one, is mixed: there the
+controller stays Python, as sampled blocks fuse only in a whole diagram), and on the Python path the block evaluates the same equations in numpy on
+the same states (:meth:`_soe_surface`, the lambdified update being about twice as slow),
+tied to the model's functions by tests. Above SYMBOLIC_MAX_ROBOTS, and for the other
+fractional methods, the numpy path keeps ``D^alpha e``'s history in its operator and only
+``K`` as states; the tests tie it to the model along sample sequences (to 1e-12) and in closed
+loop. Both paths agree to round-off; over the hexagon's 15 s, pure ``sign(S)`` amplifies their
+1e-16 differences to 2e-11 m (1.3e-8 relative) in a final position.
 """
 
 from __future__ import annotations
@@ -76,6 +84,9 @@ class FormationController(SymbolicBlock):
     ``v_leader``, ``u_leader`` (2 each). Outputs: ``u`` (2N commanded head
     accelerations), ``e`` (2N, formation error (3.12)), ``S`` (2N surface; 0 for
     SOCA), ``bound`` (2N, ``Delta_hat``; the constant k for DSMC, 0 for SOCA).
+    Discrete states: one flag (SOCA, DSMC from the model; none on their numpy path);
+    ADFOFTSMC ``Delta_hat`` (2N, (3.24)), then, from the model, the previous ``e`` (2N), the
+    SOE histories of ``D^alpha e`` (2N n_exp) and the flag.
     """
 
     def __init__(self, graph: CommunicationGraph, offsets, law: str = "ADFOFTSMC", sample_time: float = 1e-3,
