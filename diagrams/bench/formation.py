@@ -8,7 +8,7 @@ The numpy loop does the same computation (same sparse L + B, same fractional
 operator, same random draws) with no blocks; all are run in the same process,
 and their final states are compared. The diagram runs on the Python backend and on the C
 backend (``backend="c"``: the blocks with equations fused into generated C, the others Python,
-called once per stage: ADFOFTSMC and the uncertainty stay Python; the robots and (3.8) have
+called once per stage: the uncertainty, and so the sampled ADFOFTSMC, stay Python; the robots and (3.8) have
 equations up to N = ``SYMBOLIC_MAX_ROBOTS``). Reported: wall times and their ratios to the
 numpy loop, the C backend's time per robot-step and its build time.
 """
@@ -169,7 +169,8 @@ def print_table(T: float = 10.0, sizes=(10, 100, 1000), symbolic_max: int | None
               f"{r['c_ratio']:>8.2f} {r['c_us_per_robot_step']:>16.3f} {build:>10} {r['max_state_difference']:>10.1e} "
               f"{r['c_python_difference']:>8.1e}  {', '.join(r['fused']) or 'none'}")
     print(f"(the robots and (3.8) have equations up to N = {symbolic_max or _max_robots()}; above it they run"
-          " numpy, and ADFOFTSMC is always Python: see README, Benchmarks)")
+          " numpy; ADFOFTSMC has equations too, but sampled it fuses only in a wholly fused diagram, and the"
+          " uncertainty is a Python block, so it runs Python: see README, Benchmarks)")
     return rs
 
 
