@@ -32,12 +32,20 @@ Readings (see also blocks.thesis.ch3.laws):
   the sample time, ``Delta_hat(0) = 0`` by default.
 
 Equations: :func:`blocks.thesis.ch3.controller_model.controller_model` writes all three laws
-as one discrete symbolic model for a given graph. SOCA and DSMC (N <= SYMBOLIC_MAX_ROBOTS) run
-from it (a :class:`~blocks.symbolic.SymbolicBlock`; one discrete flag state, since a sampled
-model needs one). ADFOFTSMC keeps the numpy path below (``model`` is None): its model has
-``2N (n_exp + 2) + 1`` discrete states (541 for the hexagon, n_exp = 52 SOE exponentials) and
-building the block from it (exact Jacobians, lambdify) takes over a minute for N = 5; the
-model is not yet tied to this path by a test (to do: compare at small N and a short SOE).
+as one discrete symbolic model for a given graph, and for N <= SYMBOLIC_MAX_ROBOTS the block is
+built from it (a :class:`~blocks.symbolic.SymbolicBlock`; SOCA and DSMC with one discrete flag
+state, since a sampled model needs one). ADFOFTSMC's model holds ``D^alpha e`` (the Caputo SOE
+rule, ``fractional_method="soe"``) as ``2N (n_exp + 2) + 1`` discrete states (541 for the
+hexagon, n_exp = 52): the bounds ``K``, the previous samples ``p``, the SOE histories ``U`` and
+a flag. Its model builds in about 0.7 s at N = 5; the C backend fuses it where the whole
+diagram is symbolic (the hexagon with its noise block, a Python one, is mixed: there the
+controller stays Python, as sampled blocks fuse only in a whole diagram), and on the Python path the block evaluates the same equations in numpy on
+the same states (:meth:`_soe_surface`, the lambdified update being about twice as slow),
+tied to the model's functions by tests. Above SYMBOLIC_MAX_ROBOTS, and for the other
+fractional methods, the numpy path keeps ``D^alpha e``'s history in its operator and only
+``K`` as states; the tests tie it to the model along sample sequences (to 1e-12) and in closed
+loop. Both paths agree to round-off; over the hexagon's 15 s, pure ``sign(S)`` amplifies their
+1e-16 differences to 2e-11 m (1.3e-8 relative) in a final position.
 """
 
 from __future__ import annotations
@@ -68,12 +76,17 @@ class FormationController(SymbolicBlock):
     ``law``: ``"SOCA"`` (:func:`~blocks.thesis.ch3.laws.soca`, kp, kv),
     ``"DSMC"`` (:func:`~blocks.thesis.ch3.laws.dsmc_command`, lam, k),
     ``"ADFOFTSMC"`` ((3.18)-(3.25): alpha1, alpha2, beta1, beta2, alpha, gamma,
-    switching, coupling, factor, eps, boundary_layer, bound0).
+    switching, coupling, factor, eps, boundary_layer, bound0; ``D^alpha e`` by
+    :func:`~blocks.operators.fractional.fractional_operator` (``fractional_method``,
+    ``definition``, ``fractional_options`` such as the SOE's ``t_max`` and ``tol``)).
 
     Inputs: ``z``, ``v`` (2N, the followers' broadcast states), ``z_leader``,
     ``v_leader``, ``u_leader`` (2 each). Outputs: ``u`` (2N commanded head
     accelerations), ``e`` (2N, formation error (3.12)), ``S`` (2N surface; 0 for
     SOCA), ``bound`` (2N, ``Delta_hat``; the constant k for DSMC, 0 for SOCA).
+    Discrete states: one flag (SOCA, DSMC from the model; none on their numpy path);
+    ADFOFTSMC ``Delta_hat`` (2N, (3.24)), then, from the model, the previous ``e`` (2N), the
+    SOE histories of ``D^alpha e`` (2N n_exp) and the flag.
     """
 
     def __init__(self, graph: CommunicationGraph, offsets, law: str = "ADFOFTSMC", sample_time: float = 1e-3,
@@ -83,7 +96,7 @@ class FormationController(SymbolicBlock):
                  switching: Literal["inverse", "thesis"] = "inverse",
                  coupling: Literal["identity", "inverse", "thesis"] = "identity", factor: float = 1.0,
                  eps: float = 1e-6, boundary_layer: float = 0.0, fractional_method: str = "soe",
-                 definition: str = "caputo"):
+                 definition: str = "caputo", fractional_options: dict | None = None):
         if not isinstance(graph, CommunicationGraph):
             raise BlockError(f"FormationController: graph must be a CommunicationGraph, got {type(graph).__name__}")
         if law not in CONTROLLERS:
@@ -124,8 +137,14 @@ class FormationController(SymbolicBlock):
         self._LBT = self.LB.T.tocsr() if coupling == "thesis" else None
         self.alpha = float(alpha)
         self.fractional_method, self.definition = fractional_method, definition
-        self._dop = (fractional_operator(self.alpha, self.sample_time, method=fractional_method,
-                                         definition=definition) if law == "ADFOFTSMC" else None)
+        self._dop = None
+        if law == "ADFOFTSMC":
+            try:
+                self._dop = fractional_operator(self.alpha, self.sample_time, method=fractional_method,
+                                                definition=definition, **(fractional_options or {}))
+            except (TypeError, ValueError) as exc:
+                raise BlockError(f"FormationController ({law}): D^alpha ({fractional_method!r}, "
+                                 f"fractional_options={fractional_options!r}): {exc}") from None
         self.bound0 = float(bound0)
         self.n_dstates = 2 * N if law == "ADFOFTSMC" else 0
         self.set_ports(
@@ -137,10 +156,19 @@ class FormationController(SymbolicBlock):
                      Port("S", 2 * N, None, "sliding surface"),
                      Port("bound", 2 * N, None, "switching gain Delta_hat")])
         self._S = np.zeros((N, 2))
+        self._memo = None
         self.model = None
-        if law != "ADFOFTSMC" and wants_equations(N):
+        if wants_equations(N) and (law != "ADFOFTSMC" or self._soe_model()):
             ports = (list(self.inputs), list(self.outputs))
-            super().__init__(self._model(), **self.model_parameters())
+            n_exp = len(self._dop._w) if law == "ADFOFTSMC" else 0
+            x0 = None
+            if law == "ADFOFTSMC":  # K = bound0, then the previous samples, SOE histories, flag: 0
+                x0 = np.concatenate([np.full(2 * N, self.bound0), np.zeros(2 * N * (n_exp + 1) + 1)])
+            super().__init__(self._model(n_exp), x0, **self.model_parameters())
+            if law == "ADFOFTSMC":  # the SOE numbers of the numpy fast path
+                d, self._n_exp = self._dop, n_exp
+                self._soe_w, self._soe_loc = np.asarray(d._w, float), float(d._loc)
+                self._soe_g, self._soe_q = np.asarray(d._e, float)[None, :], np.asarray(d._q0, float)[None, :]
             # the outputs' feedthrough as today (all inputs): the model's, read off the a.e.
             # Jacobian, misses the dependence through sign(S) (d sign/dS = 0 a.e.)
             declared_ports(self, *ports, keep_feedthrough=False)
@@ -154,6 +182,13 @@ class FormationController(SymbolicBlock):
         inv = self.inverse()
         inverse = tuple((i, j) for i in range(N) for j in range(N) if inv is not None and inv[i, j] != 0)
         return edges, pins, inverse
+
+    def _soe_model(self) -> bool:
+        """True when D^alpha e is the streamed Caputo fast L1 rule the model writes as states
+        (``fractional_method="soe"``, ``definition="caputo"``, 0 < alpha < 1)."""
+        d = self._dop
+        return (self.fractional_method == "soe" and self.definition == "caputo" and 0.0 < self.alpha < 1.0
+                and d.kernel is not None)
 
     def inverse(self):
         """``(L + B)^{-1}`` as today's sparse LU gives it (None for SOCA: not used)."""
@@ -206,6 +241,7 @@ class FormationController(SymbolicBlock):
         if self._dop is not None:
             self._dop.reset()
         self._S = np.zeros((self.N, 2))
+        self._memo = None
 
     # -- the law ------------------------------------------------------------------
     def errors(self, z, v, zl, vl):
@@ -221,12 +257,12 @@ class FormationController(SymbolicBlock):
 
     def compute_outputs(self, t, xd, u):
         if self.model is not None:
+            if self.law == "ADFOFTSMC":
+                e, ed, ul, S, K = self._soe_surface(xd, u)[:5]
+                return self._adfoftsmc(e, ed, ul, K, S).ravel(), e.ravel().copy(), S.ravel().copy(), K.ravel().copy()
             return SymbolicBlock.compute_outputs(self, t, xd, u)
         N, g = self.N, self.gains
-        z = np.asarray(u[0], dtype=float).reshape(N, 2)
-        v = np.asarray(u[1], dtype=float).reshape(N, 2)
-        zl, vl, ul = (np.asarray(a, dtype=float) for a in u[2:5])
-        e, ed = self.errors(z, v, zl, vl)
+        e, ed, ul = self._bus(u)
         if self.law == "SOCA":
             out = cl.soca(e, ed, kp=g["kp"], kv=g["kv"])
             S = np.zeros_like(e)
@@ -238,28 +274,74 @@ class FormationController(SymbolicBlock):
             K = np.full_like(e, g["k"])
         else:
             K = np.asarray(xd, dtype=float).reshape(N, 2)
-            dae = self._dop.step(e)
-            S = cl.adfoftsmc_surface(e, dae, alpha1=g["alpha1"], alpha2=g["alpha2"], beta1=g["beta1"],
-                                     beta2=g["beta2"])
-            kw = dict(alpha1=g["alpha1"], alpha2=g["alpha2"], beta1=g["beta1"], beta2=g["beta2"],
-                      eps=g["eps"], boundary_layer=g["boundary_layer"])
-            if g["switching"] == "inverse":
-                out = self._solve(cl.adfoftsmc_command(e, ed, S, K, **kw), ul)
-            else:
-                out = self._solve(cl.adfoftsmc_command(e, ed, S, 0.0 * K, **kw), ul)
-                out = out - K * cl.saturated_sign(S, g["boundary_layer"])
+            S = self._surface(e, self._dop.step(e))
+            out = self._adfoftsmc(e, ed, ul, K, S)
             self._S = S
         return out.ravel(), e.ravel(), S.ravel(), np.array(K, dtype=float).ravel()
 
     def update(self, t, xd, u):
         if self.model is not None:
+            if self.law == "ADFOFTSMC":
+                e, _, _, S, K, d, s = self._soe_surface(xd, u)
+                N, n = self.N, self._n_exp
+                U = np.asarray(xd[4 * N:4 * N + 2 * N * n], dtype=float).reshape(2 * N, n)
+                U = self._soe_g * U + self._soe_q * (s * d).reshape(2 * N, 1)
+                return np.concatenate([K.ravel() + self.sample_time * self._rate(S).ravel(), e.ravel(),
+                                       U.ravel(), [1.0]])
             return self._f(t, xd, self._flat(u), self.params_values)
-        g = self.gains
         K = np.asarray(xd, dtype=float)
-        A = np.abs(self._S)
+        return K + self.sample_time * self._rate(self._S).ravel()
+
+    # -- the pieces of the numpy paths ------------------------------------------------
+    def _bus(self, u):
+        N = self.N
+        z = np.asarray(u[0], dtype=float).reshape(N, 2)
+        v = np.asarray(u[1], dtype=float).reshape(N, 2)
+        zl, vl, ul = (np.asarray(a, dtype=float) for a in u[2:5])
+        return (*self.errors(z, v, zl, vl), ul)
+
+    def _surface(self, e, dae):
+        """(3.18): S from e and ``D^alpha e``."""
+        g = self.gains
+        return cl.adfoftsmc_surface(e, dae, alpha1=g["alpha1"], alpha2=g["alpha2"], beta1=g["beta1"],
+                                    beta2=g["beta2"])
+
+    def _adfoftsmc(self, e, ed, ul, K, S):
+        """(3.21)-(3.22)/(3.25): the command u from the surface S."""
+        g = self.gains
+        kw = dict(alpha1=g["alpha1"], alpha2=g["alpha2"], beta1=g["beta1"], beta2=g["beta2"],
+                  eps=g["eps"], boundary_layer=g["boundary_layer"])
+        if g["switching"] == "inverse":
+            out = self._solve(cl.adfoftsmc_command(e, ed, S, K, **kw), ul)
+        else:
+            out = self._solve(cl.adfoftsmc_command(e, ed, S, 0.0 * K, **kw), ul)
+            out = out - K * cl.saturated_sign(S, g["boundary_layer"])
+        return out
+
+    def _rate(self, S):
+        """dDelta_hat/dt of (3.24): factor gamma A(|S|)."""
+        g = self.gains
+        A = np.abs(S)
         if g["coupling"] == "inverse":
             A = self._lu.solve(A)
         elif g["coupling"] == "thesis":
             A = self.LB @ A
-        rate = g["factor"] * g["gamma"] * A
-        return K + self.sample_time * rate.ravel()
+        return g["factor"] * g["gamma"] * A
+
+    def _soe_surface(self, xd, u):
+        """ADFOFTSMC's surface on the model's state layout ``[K, p, U, s]`` (see controller_model):
+        the numpy fast path of its equations (the model's own functions are the C backend's).
+        Returns e, de, u_n, S, K (N x 2 but u_n), ``e - p`` and the flag ``s``."""
+        N, n = self.N, self._n_exp
+        xd = np.asarray(xd, dtype=float)
+        uu = [np.asarray(a, dtype=float) for a in u]
+        key = b"".join([xd.tobytes(), *(a.tobytes() for a in uu)])
+        if self._memo is not None and self._memo[0] == key:  # a hit's update, after its outputs
+            return self._memo[1]
+        e, ed, ul = self._bus(uu)
+        K, p = xd[:2 * N].reshape(N, 2), xd[2 * N:4 * N].reshape(N, 2)
+        U, s = xd[4 * N:4 * N + 2 * N * n].reshape(2 * N, n), xd[-1]
+        d = e - p
+        S = self._surface(e, s * (self._soe_loc * d + (U @ self._soe_w).reshape(N, 2)))
+        self._memo = (key, (e, ed, ul, S, K.copy(), d, s))
+        return self._memo[1]
