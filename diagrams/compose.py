@@ -49,8 +49,9 @@ class _Composer:
                                "cannot be composed into one model")
         sym = blk.as_symbolic()
         if sym is None:
-            raise DiagramError(f"{what} has no equations (as_symbolic() gives None): it runs in Python only "
-                               "and cannot leave as C")
+            raise DiagramError(f"{what} has no equations (as_symbolic() gives None): it cannot be composed "
+                               "into one model's C (a Python-only block; an FMU goes beside the composed "
+                               "model in an SSP, diagrams.ssp.export_ssp)")
         model = sym.model
         if model.is_discrete:
             clock = (model.sample_time, model.offset)
