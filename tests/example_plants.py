@@ -33,3 +33,20 @@ def mass() -> SymbolicPlant:
         parameters=[SymbolicParameter(m, 1.0, "kg", 0.01, 100.0, "mass")],
         derivatives=[v, F / m],
     )
+
+
+def oscillator(name: str = "osc") -> SymbolicPlant:
+    """A mass-spring-damper x'' = -k x - c x' + F, position and velocity out (no feedthrough)."""
+    x, v, u, k, c = sp.symbols("x v u k c")
+    return SymbolicPlant(name, "mass-spring-damper", states=[State(x, 1.0), State(v, 0.0)],
+                         inputs=[Input("F", [u])], outputs=[Output("pos", [x]), Output("vel", [v])],
+                         parameters=[SymbolicParameter(k, 4.0, min=0.0), SymbolicParameter(c, 0.1, min=0.0)],
+                         derivatives=[v, -k * x - c * v + u])
+
+
+def saturated_law() -> SymbolicPlant:
+    """A saturated PD law with time in it: Piecewise, Max/Min, sign and a power (feedthrough e -> F)."""
+    e, a, t = sp.symbols("e a t")
+    law = sp.Max(-2, sp.Min(2, -a * e - sp.sign(e) * sp.Abs(e) ** sp.Rational(7, 9))) + 0.1 * sp.sin(3 * t)
+    return SymbolicPlant("pd", "saturated law", inputs=[Input("e", [e])], outputs=[Output("F", [law])],
+                         parameters=[SymbolicParameter(a, 1.5)], time=t)

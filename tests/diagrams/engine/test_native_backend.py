@@ -13,36 +13,21 @@ from diagrams import Diagram, DiagramError, SimulationError, compile_diagram, si
 from diagrams.engine import backend as backend_module
 from diagrams.engine.backend import NativeBackendWarning
 from diagrams.engine.native import find_compiler
+from tests.example_plants import oscillator, saturated_law
 
 try:
     find_compiler()
 except Exception as exc:  # noqa: BLE001
     pytest.skip(f"no C compiler: {exc}", allow_module_level=True)
 
-x, v, u, k, c, a = sp.symbols("x v u k c a")
-t = sp.Symbol("t")
-
-
-def oscillator(name="osc"):
-    return SymbolicPlant(name, "mass-spring-damper", states=[State(x, 1.0), State(v, 0.0)],
-                         inputs=[Input("F", [u])], outputs=[Output("pos", [x]), Output("vel", [v])],
-                         parameters=[SymbolicParameter(k, 4.0, min=0.0), SymbolicParameter(c, 0.1, min=0.0)],
-                         derivatives=[v, -k * x - c * v + u])
-
-
-def controller():
-    """A saturated PD law with time in it: Piecewise, Max/Min, sign and a power."""
-    e = sp.Symbol("e")
-    law = sp.Max(-2, sp.Min(2, -a * e - sp.sign(e) * sp.Abs(e) ** sp.Rational(7, 9))) + 0.1 * sp.sin(3 * t)
-    return SymbolicPlant("pd", "saturated law", inputs=[Input("e", [e])], outputs=[Output("F", [law])],
-                         parameters=[SymbolicParameter(a, 1.5)], time=t)
+x, u = sp.symbols("x u")
 
 
 def loop_diagram(k_value=4.0, law=None):
     """The oscillator under a law (default: the saturated PD) of the error to a constant reference."""
     d = Diagram("loop")
     d.add("m", SymbolicBlock(oscillator(), k=k_value))
-    d.add("ctrl", law or SymbolicBlock(controller()))
+    d.add("ctrl", law or SymbolicBlock(saturated_law()))
     d.add("ref", Constant(0.25))
     d.add("err", Sum("+-"))
     d.connect("m.pos", "err.u1")
@@ -90,7 +75,7 @@ class PyGain(Block):
 def test_mixed_diagram_calls_the_fused_runs_around_a_python_block():
     d2 = Diagram("mixed")
     d2.add("m", SymbolicBlock(oscillator()))
-    d2.add("ctrl", SymbolicBlock(controller()))
+    d2.add("ctrl", SymbolicBlock(saturated_law()))
     d2.add("py", PyGain())
     d2.add("g", Gain(2.0))
     d2.connect("m.pos", "g.u")

@@ -6,39 +6,23 @@ import math
 
 import numpy as np
 import pytest
-
 import sympy as sp
 
 from blocks import Block, Constant, Gain, Port, Sum
-from blocks.symbolic import Input, Output, State, SymbolicBlock, SymbolicParameter, SymbolicPlant
+from blocks.symbolic import Output, State, SymbolicBlock, SymbolicPlant
 from diagrams import Diagram, SimulationError, compile_diagram, simulate
 from diagrams.engine.compile import ARRAY_MODE_STATES
 from diagrams.engine.native import find_compiler, source
+from tests.example_plants import oscillator, saturated_law
 
 try:
     find_compiler()
 except Exception as exc:  # noqa: BLE001
     pytest.skip(f"no C compiler: {exc}", allow_module_level=True)
 
-x, v, u, k, c, a, t = sp.symbols("x v u k c a t")
+x = sp.Symbol("x")
 
-
-def oscillator():
-    return SymbolicPlant("osc", "mass-spring-damper", states=[State(x, 1.0), State(v, 0.0)],
-                         inputs=[Input("F", [u])], outputs=[Output("pos", [x]), Output("vel", [v])],
-                         parameters=[SymbolicParameter(k, 4.0, min=0.0), SymbolicParameter(c, 0.1, min=0.0)],
-                         derivatives=[v, -k * x - c * v + u])
-
-
-def controller():
-    """A saturated law with a power and time in it."""
-    e = sp.Symbol("e")
-    law = sp.Max(-2, sp.Min(2, -a * e - sp.sign(e) * sp.Abs(e) ** sp.Rational(7, 9))) + 0.1 * sp.sin(3 * t)
-    return SymbolicPlant("pd", "saturated law", inputs=[Input("e", [e])], outputs=[Output("F", [law])],
-                         parameters=[SymbolicParameter(a, 1.5)], time=t)
-
-
-OSC, PD = oscillator(), controller()  # models are objects built once (as the library's are, by functools.cache)
+OSC, PD = oscillator(), saturated_law()  # models are objects built once (as the library's are, by functools.cache)
 
 
 def loop_diagram(k_value=4.0, swapped=False, models=(OSC, PD)):
@@ -140,7 +124,7 @@ def test_the_fused_text_is_reused_for_the_same_structure_only():
     assert again.structure() == first.structure() and again.text is first.text
     swapped = compile_diagram(loop_diagram(swapped=True), 1e-3, backend="c").native.source
     assert swapped.structure() != first.structure() and swapped.text != first.text
-    other = compile_diagram(loop_diagram(4.0, models=(oscillator(), controller())), 1e-3, backend="c").native.source
+    other = compile_diagram(loop_diagram(4.0, models=(oscillator(), saturated_law())), 1e-3, backend="c").native.source
     # equal equations in other model objects: another key (models are keys by identity), the same text
     assert other.structure() != first.structure() and other.text == first.text
     source._TEXTS.clear()
