@@ -23,6 +23,7 @@ import re
 import sympy as sp
 
 from blocks.symbolic import Constraint, Input, Output, State, SymbolicParameter, SymbolicSystem
+from blocks.symbolic.plant import is_identifier
 
 from .errors import DiagramError
 
@@ -68,7 +69,7 @@ class _Composer:
         self.renames[b] = rename
 
     def _input(self, diagram, name, targets):
-        if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name):
+        if not is_identifier(name):
             raise DiagramError(f"exposed input {name!r} is not an identifier: it cannot name an FMU variable")
         dsts = []
         for b, p in targets:
@@ -153,7 +154,7 @@ class _Composer:
                     held_values.append(fresh[k])
         outputs = []
         for oname, (b, p) in diagram.exposed_outputs.items():
-            if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", oname):
+            if not is_identifier(oname):
                 raise DiagramError(f"exposed output {oname!r} is not an identifier: it cannot name an FMU variable")
             b, p = self.flat.inner_outputs.get((b, p), (b, p))
             spec = self.models[b][1].port_layout().output(p)
@@ -182,7 +183,7 @@ def compose(diagram, flat, name: str | None = None) -> SymbolicSystem:
     if name is None:
         name = re.sub(r"\W+", "_", diagram.name or "diagram").strip("_") or "diagram"
         name = name if re.match(r"[A-Za-z_]", name) else f"d_{name}"
-    elif not isinstance(name, str) or not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name):
+    elif not is_identifier(name):
         raise DiagramError(f"model name {name!r} is not a C identifier (letters, digits, _; not first a digit)")
     composer = _Composer(diagram, flat)
     return composer.system(diagram, name)

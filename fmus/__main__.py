@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import argparse
 import logging
-import re
 import sys
 from typing import Sequence
 
@@ -52,6 +51,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = _parser()
     args = parser.parse_args(argv)
     from fmus.export import FMUBuildError
+    from blocks.symbolic.plant import is_identifier
     from fmus.export.registry import EXPORTABLES, identifier, load
 
     if args.command == "list":
@@ -65,7 +65,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         version, interfaces = resolve_version(args.fmi), resolve_interfaces(args.interfaces)
         name = args.name_opt or identifier(args.name.rpartition(":")[2] if ":" in args.name else args.name)
-        if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name):
+        if not is_identifier(name):
             raise ValueError(f"the model name must be a C identifier (letters, digits, _), got {name!r}")
         target = load(args.name)
     except ValueError as error:

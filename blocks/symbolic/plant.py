@@ -56,10 +56,17 @@ __all__ = [
     "NumericPlant",
     "dependencies",
     "exact_jacobian",
+    "is_identifier",
     "chain_jacobian",
 ]
 
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+
+
+def is_identifier(name) -> bool:
+    """``name`` is a C identifier (letters, digits, _, not first a digit): what a model, port or FMU
+    model identifier must be."""
+    return isinstance(name, str) and _IDENTIFIER.match(name) is not None
 _BACKENDS = ("math", "numpy")
 _JACOBIANS = ("dfdx", "dfdu", "dgdx", "dgdu")
 
@@ -428,7 +435,7 @@ class SymbolicPlant:
         sample_time: float | None = None,
         offset: float = 0.0,
     ) -> None:
-        if not isinstance(name, str) or not _IDENTIFIER.match(name):
+        if not is_identifier(name):
             raise ValueError(f"plant name must be a C identifier, got {name!r}")
         self.name = name
         self.description = str(description)
@@ -513,7 +520,7 @@ class SymbolicPlant:
         for port in ports:
             if ports.count(port) > 1:
                 raise ValueError(f"plant '{self.name}': port name '{port}' is used twice")
-            if not _IDENTIFIER.match(port):
+            if not is_identifier(port):
                 raise ValueError(f"plant '{self.name}': port name '{port}' is not an identifier")
         if "time" in seen:
             raise ValueError(f"plant '{self.name}': the name 'time' is reserved for the independent variable")
@@ -521,7 +528,7 @@ class SymbolicPlant:
     def _check_symbols(self) -> None:
         for group in (self.state_symbols, self.input_symbols, self.parameter_symbols):
             for s in group:
-                if not _IDENTIFIER.match(s.name):
+                if not is_identifier(s.name):
                     raise ValueError(f"plant '{self.name}': symbol name '{s.name}' is not an identifier")
         all_symbols = self.state_symbols + self.input_symbols + self.parameter_symbols
         all_symbols += (self.time,) if self.time is not None else ()

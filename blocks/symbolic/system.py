@@ -24,18 +24,16 @@ from __future__ import annotations
 
 import copy
 import math
-import re
 from dataclasses import replace
 from typing import Mapping, Sequence
 
 import sympy as sp
 
 from .plant import (Constraint, Input, Output, State, SymbolicParameter, SymbolicPlant, _flatten_ports,
-                    chain_jacobian, dependencies)
+                    chain_jacobian, dependencies, is_identifier)
 
 __all__ = ["SymbolicSystem"]
 
-_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _JACOBIANS = ("dfdx", "dfdu", "dgdx", "dgdu")
 
 
@@ -57,7 +55,7 @@ class SymbolicSystem:
                  updates: Sequence = (), held: Sequence[State] = (), held_values: Sequence = (),
                  sample_time: float | None = None, offset: float = 0.0, time: sp.Symbol | None = None,
                  constraints: Sequence[Constraint] = ()) -> None:
-        if not isinstance(name, str) or not _IDENTIFIER.match(name):
+        if not is_identifier(name):
             raise ValueError(f"model name must be a C identifier (letters, digits, _), got {name!r}")
         self.name, self.description = name, str(description)
         self.states, self.discrete_states, self.held = tuple(states), tuple(discrete_states), tuple(held)
@@ -170,7 +168,7 @@ class SymbolicSystem:
 
     def renamed(self, name: str) -> "SymbolicSystem":
         """The same equations under another model name (its derived structure shared)."""
-        if not isinstance(name, str) or not _IDENTIFIER.match(name):
+        if not is_identifier(name):
             raise ValueError(f"model name must be a C identifier (letters, digits, _), got {name!r}")
         twin = copy.copy(self)
         twin.name = name

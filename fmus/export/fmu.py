@@ -7,12 +7,12 @@ import datetime as _dt
 import logging
 import math
 import os
-import re
 import tempfile
 from pathlib import Path
 from typing import Any, Iterable
 
 from blocks.symbolic import SymbolicPlant, SymbolicSystem
+from blocks.symbolic.plant import is_identifier
 
 from .build import build_binary, fmpy_c_code_dir, zip_archive
 from .c_source import RUNTIME_FILES, model_sources, runtime_source
@@ -34,9 +34,6 @@ _HEADERS = {
 }
 
 
-_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
-
-
 def resolve_model(obj: Any, name: str | None = None) -> SymbolicSystem:
     """What an FMU is exported from, as a :class:`~blocks.symbolic.SymbolicSystem`:
 
@@ -49,7 +46,7 @@ def resolve_model(obj: Any, name: str | None = None) -> SymbolicSystem:
 
     ``name`` overrides the model identifier; ValueError naming it if it is not a C identifier.
     """
-    if name is not None and not (isinstance(name, str) and _IDENTIFIER.match(name)):
+    if name is not None and not is_identifier(name):
         raise ValueError(f"the FMU's model name must be a C identifier (letters, digits, _, not starting with a "
                          f"digit), got {name!r}")
     if isinstance(obj, SymbolicSystem):
@@ -68,7 +65,7 @@ def resolve_model(obj: Any, name: str | None = None) -> SymbolicSystem:
     if callable(getattr(obj, "as_symbolic", None)):
         return SymbolicSystem.of_block(obj, name=name)
     raise TypeError(f"cannot export {type(obj).__name__}: give a SymbolicSystem, a SymbolicPlant, a block that "
-                    "gives its equations, a Diagram (as_system) or a plant name")
+                    "gives its equations, a Diagram (as_system) or a registered name")
 
 
 def resolve_version(fmi_version: str) -> str:
@@ -147,7 +144,7 @@ def export_fmu(obj: Any, path: str | os.PathLike, fmi_version: str = "2.0",
     """Write ``obj`` as an FMU to ``path`` and return the path.
 
     obj : a SymbolicSystem, a SymbolicPlant, a block that gives its equations, an object with
-        ``as_system()`` (a Diagram) or a name from ``blocks.robots.models.PLANTS`` (:func:`resolve_model`).
+        ``as_system()`` (a Diagram), a registered name or ``module:function`` (:func:`resolve_model`).
     name : the model identifier (the system's name if None); a C identifier.
     fmi_version : "2.0" or "3.0".
     interfaces : "cs" (Co-Simulation) and/or "me" (Model Exchange), or "cs,me".
