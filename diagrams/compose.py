@@ -111,7 +111,7 @@ class _Composer:
     def port(self, b, pname, fresh):
         """The expressions of output ``pname`` of block ``b``: between hits (``fresh`` False, a discrete
         block's held values) or at a hit (``fresh``: every discrete output refreshed)."""
-        key = (b, pname, fresh or None)
+        key = (b, pname, fresh)
         if key in self.memo:
             return self.memo[key]
         sym, model, path = self.models[b]
@@ -164,8 +164,7 @@ class _Composer:
             raise DiagramError("the diagram exposes no output: expose what the model gives with "
                                "diagram.expose_output(NAME, 'block.port')")
         clock = self.clock[0] if self.clock else (None, 0.0)
-        uses_time = any(e.has(self.time) for e in derivs + updates + held_values + [e for o in outputs
-                                                                                  for e in o.expressions])
+        uses_time = any(model.time is not None for _, model, _ in self.models.values())
         try:
             parts = "; ".join(f"{b}: {model.description}" for b, (_, model, _) in self.models.items())
             return SymbolicSystem(name, f"{diagram.name or name}, {len(self.models)} blocks composed ({parts})",
