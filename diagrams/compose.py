@@ -18,12 +18,10 @@ an algebraic loop.
 
 from __future__ import annotations
 
-import re
-
 import sympy as sp
 
 from blocks.symbolic import Constraint, Input, Output, State, SymbolicParameter, SymbolicSystem
-from blocks.symbolic.plant import is_identifier
+from blocks.symbolic.plant import as_identifier, is_identifier
 
 from .errors import DiagramError
 
@@ -180,8 +178,7 @@ def compose(diagram, flat, name: str | None = None) -> SymbolicSystem:
     """The equations of ``diagram`` (flattened as ``flat``) as one system named ``name`` (the diagram's
     name made an identifier if None); DiagramError for what cannot be composed (module docstring)."""
     if name is None:
-        name = re.sub(r"\W+", "_", diagram.name or "diagram").strip("_") or "diagram"
-        name = name if re.match(r"[A-Za-z_]", name) else f"d_{name}"
+        name = as_identifier(diagram.name or "diagram")
     elif not is_identifier(name):
         raise DiagramError(f"model name {name!r} is not a C identifier (letters, digits, _; not first a digit)")
     composer = _Composer(diagram, flat)

@@ -64,7 +64,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     try:
         version, interfaces = resolve_version(args.fmi), resolve_interfaces(args.interfaces)
-        name = args.name_opt or identifier(args.name.rpartition(":")[2] if ":" in args.name else args.name)
+        name = args.name_opt or identifier(args.name)
         if not is_identifier(name):
             raise ValueError(f"the model name must be a C identifier (letters, digits, _), got {name!r}")
         target = load(args.name)

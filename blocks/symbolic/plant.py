@@ -57,6 +57,7 @@ __all__ = [
     "dependencies",
     "exact_jacobian",
     "is_identifier",
+    "as_identifier",
     "chain_jacobian",
 ]
 
@@ -67,6 +68,14 @@ def is_identifier(name) -> bool:
     """``name`` is a C identifier (letters, digits, _, not first a digit): what a model, port or FMU
     model identifier must be."""
     return isinstance(name, str) and _IDENTIFIER.match(name) is not None
+
+
+def as_identifier(text: str) -> str:
+    """``text`` made a C identifier: each run of other characters one ``_``, none at the ends, ``d_``
+    before a leading digit (``"ch2 comparison"`` -> ``ch2_comparison``, ``thesis.ch2.closed_loop`` ->
+    ``thesis_ch2_closed_loop``)."""
+    name = re.sub(r"\W+", "_", text).strip("_") or "model"
+    return name if is_identifier(name) else f"d_{name}"
 _BACKENDS = ("math", "numpy")
 _JACOBIANS = ("dfdx", "dfdu", "dgdx", "dgdu")
 

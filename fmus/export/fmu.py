@@ -56,7 +56,7 @@ def resolve_model(obj: Any, name: str | None = None) -> SymbolicSystem:
     if isinstance(obj, str):
         from .registry import identifier, load
 
-        return resolve_model(load(obj), name or identifier(obj.rpartition(":")[2]))
+        return resolve_model(load(obj), name or identifier(obj))
     if callable(getattr(obj, "as_system", None)):
         system = obj.as_system(name=name)
         if not isinstance(system, SymbolicSystem):

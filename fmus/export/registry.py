@@ -11,6 +11,8 @@ from __future__ import annotations
 import importlib
 import re
 
+from blocks.symbolic.plant import as_identifier
+
 __all__ = ["EXPORTABLES", "load", "identifier"]
 
 #: name -> (module:function, one line)
@@ -34,9 +36,10 @@ EXPORTABLES = {
 _TARGET = re.compile(r"[A-Za-z_][\w.]*:[A-Za-z_]\w*\Z")
 
 
-def identifier(name: str) -> str:
-    """The default model identifier of a registered name: ``thesis.ch2.closed_loop`` -> ``thesis_ch2_closed_loop``."""
-    return re.sub(r"\W", "_", name)
+def identifier(target: str) -> str:
+    """The default model identifier of a target: ``thesis.ch2.closed_loop`` -> ``thesis_ch2_closed_loop``,
+    ``module:function`` -> ``function``."""
+    return as_identifier(target.rpartition(":")[2])
 
 
 def load(target: str):
