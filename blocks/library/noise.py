@@ -56,6 +56,14 @@ class UniformNoise(Block):
     def compute_outputs(self, t, x, u):
         return (self.value(max(0, round((t - self.offset) / self.sample_time))),)
 
+    def as_symbolic(self):
+        """Its equations (:func:`blocks.symbolic.library.uniform_noise`: the same draws by index), so the
+        master fuses it into C and it leaves as an FMU; this block stays the fast path in Python."""
+        from ..symbolic.library import uniform_noise
+
+        return uniform_noise(self.size, self.sample_time, self.offset, self.outputs[0].unit,
+                             self.low.tolist(), self.high.tolist(), self.seed)
+
 
 class WhiteNoise(Block):
     """Band-limited white noise (Simulink's Band-Limited White Noise): Gaussian values of variance

@@ -3,18 +3,23 @@
 ``c_statements(exprs, target)`` gives the C statements ``target[k] = exprs[k];`` with common
 subexpressions hoisted into ``const double`` locals (``sympy.cse``), printed by sympy's C99
 printer: ``Piecewise`` as conditional expressions, ``Min``/``Max`` as ``fmin``/``fmax``,
-``Abs`` as ``fabs``, ``sign`` as its three-way comparison, powers as ``pow``.
+``Abs`` as ``fabs``, ``sign`` as its three-way comparison, powers as ``pow``, ``pcg64_uniform`` as the
+C function of ``templates/pcg64.c``, which :func:`c_support` gives (:func:`needed_support` tells which).
 """
 
 from __future__ import annotations
 
 import re
-from typing import Sequence
+from functools import cache
+from importlib.resources import files
+from typing import Iterable, Sequence
 
 import sympy as sp
 from sympy.printing.c import C99CodePrinter
 
-__all__ = ["c_statements", "c_expression", "render"]
+from .random import pcg64_uniform
+
+__all__ = ["c_statements", "c_expression", "c_support", "needed_support", "render"]
 
 _PLACEHOLDER = re.compile(r"@([A-Z][A-Z0-9_]*)@")
 _NOTES_END = "end of template notes */\n"
@@ -27,6 +32,9 @@ class _Printer(C99CodePrinter):
     def _print_sign(self, expr):
         a = self._print(expr.args[0])
         return f"((double)(({a}) > 0) - (double)(({a}) < 0))"
+
+    def _print_pcg64_uniform(self, expr):
+        return f"pcg64_uniform({self._print(expr.args[0])}, {self._print(expr.args[1])})"
 
 
 _PRINTER = _Printer()
@@ -53,6 +61,27 @@ def c_statements(exprs: Sequence[sp.Expr], target: str | Sequence[str], skip_zer
     lines = [f"{indent}const double {sym} = {c_expression(expr)};" for sym, expr in replacements]
     lines += [f"{indent}{places[k]} = {c_expression(expr)};" for (k, _), expr in zip(indexed, reduced)]
     return lines
+
+
+#: The C functions the printer may call that C has not: sympy function -> template defining it.
+_SUPPORT = {pcg64_uniform: "pcg64.c"}
+
+
+@cache
+def _support_text(template: str) -> str:
+    return render(template, (files(__package__) / "templates" / template).read_text(encoding="utf-8"))
+
+
+def needed_support(exprs: Iterable[sp.Basic]) -> tuple[str, ...]:
+    """The support templates (C functions beyond ``math.h``) the C of ``exprs`` calls, by name."""
+    exprs = [sp.sympify(e) for e in exprs]
+    return tuple(t for f, t in _SUPPORT.items() if any(e.has(f) for e in exprs))
+
+
+def c_support(names: Iterable[str]) -> str:
+    """The C definitions (static functions) of the support templates ``names`` (from
+    :func:`needed_support`), each once, to be placed before the C that calls them; empty if none."""
+    return "".join(_support_text(t) for t in dict.fromkeys(sorted(names)))
 
 
 def render(name: str, text: str, **values: str) -> str:

@@ -1,5 +1,5 @@
 """The equations of the library's simple blocks (Constant, Gain, Sum; DeadZone, Abs, Sign, Switch,
-MinMax, RateLimiter), for the C backend.
+MinMax, RateLimiter; UniformNoise), for the C backend.
 
 ``Constant(...).as_symbolic()`` and its kin return these: a :class:`SymbolicBlock` with the same
 ports and values, so the master fuses them with the symbolic blocks around them. The Python
@@ -16,8 +16,9 @@ import sympy as sp
 from ..units import element_units
 from .block import SymbolicBlock
 from .plant import Input, Output, State, SymbolicParameter, SymbolicPlant
+from .random import pcg64_uniform
 
-__all__ = ["constant", "gain", "signed_sum", "elementwise", "switch", "minmax", "rate_limiter"]
+__all__ = ["constant", "gain", "signed_sum", "elementwise", "switch", "minmax", "rate_limiter", "uniform_noise"]
 
 
 @cache
@@ -126,3 +127,25 @@ def _rate_limiter_model(n: int, discrete: bool, ts: float | None) -> SymbolicPla
 def rate_limiter(n: int, sample_time, y0, rising: float, falling: float, tau: float) -> SymbolicBlock:
     return SymbolicBlock(_rate_limiter_model(n, sample_time is not None, sample_time), x0=y0,
                          rising=rising, falling=falling, tau=tau)
+
+
+@cache
+def _uniform_noise_model(n: int, sample_time: float, offset: float, unit) -> SymbolicPlant:
+    """y_i = low_i + (high_i - low_i) r_i at hit k = round((t - offset) / Ts) (0 before), r_i the
+    (k n + i)-th draw of numpy's PCG64 stream seeded with ``seed``: a sampled model without states."""
+    t, seed = sp.Symbol("t"), sp.Symbol("seed")
+    low, high, units = sp.symbols(f"low0:{n}"), sp.symbols(f"high0:{n}"), element_units(unit, n)
+    k = sp.Max(0, sp.floor((t - offset) / sample_time + sp.Rational(1, 2)))
+    params = [SymbolicParameter(seed, 0.0, None, 0.0, 2.0 ** 53, "seed of numpy's PCG64 stream (an integer)")]
+    for name, symbols, default in (("low", low, -1.0), ("high", high, 1.0)):
+        params += [SymbolicParameter(s, default, u, description=f"{name}[{i + 1}]")
+                   for i, (s, u) in enumerate(zip(symbols, units))]
+    y = [low[i] + (high[i] - low[i]) * pcg64_uniform(seed, k * n + i) for i in range(n)]
+    return SymbolicPlant("UniformNoise", "y = low + (high - low) r, r the PCG64 draws of hit k",
+                         outputs=[Output("y", y, unit=units, description="bounded uniform noise")],
+                         parameters=params, time=t, sample_time=sample_time, offset=offset)
+
+
+def uniform_noise(n: int, sample_time: float, offset: float, unit, low, high, seed: int) -> SymbolicBlock:
+    values = {f"low{i}": v for i, v in enumerate(low)} | {f"high{i}": v for i, v in enumerate(high)}
+    return SymbolicBlock(_uniform_noise_model(n, float(sample_time), float(offset), unit), seed=float(seed), **values)

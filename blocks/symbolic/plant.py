@@ -425,7 +425,9 @@ class SymbolicPlant:
     time : the symbol standing for the time t in the expressions, if any.
     discrete_states, updates, sample_time, offset : a discrete model instead: its
         states (`State`), their next values F (as ``derivatives``), the sample time
-        and the offset of the first hit, in seconds.
+        and the offset of the first hit, in seconds. A sample time without discrete
+        states makes a sampled model without memory (its outputs computed at each hit
+        and held: a sampled source).
     """
 
     def __init__(
@@ -488,10 +490,11 @@ class SymbolicPlant:
 
     def _timing(self, sample_time, offset) -> tuple[float | None, float]:
         """(sample time, offset) of a discrete model, validated; (None, 0.0) for a continuous one."""
-        if not self.discrete_states:
-            if sample_time is not None:
-                raise ValueError(f"plant '{self.name}': a sample time needs discrete states")
+        if sample_time is None and not self.discrete_states:
             return None, 0.0
+        if self.states:
+            raise ValueError(f"plant '{self.name}': a model with continuous states has no sample time "
+                             "(split it into a continuous and a sampled model)")
         ts = _finite(sample_time, f"plant '{self.name}': sample time") if sample_time is not None else None
         if ts is None or ts <= 0:
             raise ValueError(f"plant '{self.name}': discrete states need a sample time > 0 s, got {sample_time!r}")
@@ -576,7 +579,8 @@ class SymbolicPlant:
 
     @property
     def is_discrete(self) -> bool:
-        return bool(self.discrete_states)
+        """Sampled: outputs computed at the hits and held (with or without discrete states)."""
+        return self.sample_time is not None
 
     @property
     def evolution_expressions(self) -> tuple[sp.Expr, ...]:

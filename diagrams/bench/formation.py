@@ -8,8 +8,9 @@ The numpy loop does the same computation (same sparse L + B, same fractional
 operator, same random draws) with no blocks; all are run in the same process,
 and their final states are compared. The diagram runs on the Python backend and on the C
 backend (``backend="c"``: the blocks with equations fused into generated C, the others Python,
-called once per stage: the uncertainty, and so the sampled ADFOFTSMC, stay Python; the robots and (3.8) have
-equations up to N = ``SYMBOLIC_MAX_ROBOTS``). Reported: wall times and their ratios to the
+called once per stage). The robots and (3.8) have equations up to N = ``SYMBOLIC_MAX_ROBOTS``; there
+the whole loop (leader, ADFOFTSMC, the seeded uncertainty's PCG64 draws) runs in C, above it the
+robots run numpy and the sampled blocks stay Python with them. Reported: wall times and their ratios to the
 numpy loop, the C backend's time per robot-step and its build time.
 """
 
@@ -168,9 +169,9 @@ def print_table(T: float = 10.0, sizes=(10, 100, 1000), symbolic_max: int | None
         print(f"{r['N']:>5} {r['numpy_s']:>8.2f} {r['python_s']:>9.2f} {r['python_ratio']:>8.2f} {r['c_s']:>8.2f} "
               f"{r['c_ratio']:>8.2f} {r['c_us_per_robot_step']:>16.3f} {build:>10} {r['max_state_difference']:>10.1e} "
               f"{r['c_python_difference']:>8.1e}  {', '.join(r['fused']) or 'none'}")
-    print(f"(the robots and (3.8) have equations up to N = {symbolic_max or _max_robots()}; above it they run"
-          " numpy; ADFOFTSMC has equations too, but sampled it fuses only in a wholly fused diagram, and the"
-          " uncertainty is a Python block, so it runs Python: see README, Benchmarks)")
+    print(f"(the robots and (3.8) have equations up to N = {symbolic_max or _max_robots()}: there the whole"
+          " loop runs in C; above it they run numpy, and the sampled ADFOFTSMC and uncertainty, which fuse only"
+          " in a wholly fused diagram, run Python with them: see README, Benchmarks)")
     return rs
 
 

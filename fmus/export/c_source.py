@@ -16,7 +16,7 @@ from typing import Sequence
 import sympy as sp
 
 from blocks.symbolic import SymbolicSystem
-from blocks.symbolic.ccode import c_expression, c_statements, render as render_template
+from blocks.symbolic.ccode import c_expression, c_statements, c_support, needed_support, render as render_template
 
 from .identity import GENERATION_TOOL, TOKEN_PLACEHOLDER
 from .layout import Layout
@@ -97,8 +97,10 @@ def model_sources(system: SymbolicSystem, layout: Layout, has_cs: bool, has_me: 
                       f"        snprintf(message, size, {_c_string(text.replace('%', '%%').replace('%%.17g', '%.17g'))}{args});\n"
                       f"        return 1;\n    }}\n")
     hit_targets = [f"xd_next[{i}]" for i in range(nxd)] + [f"h_next[{i}]" for i in range(nh)]
+    every = (system.derivative_expressions + system.output_expressions + system.update_expressions
+             + system.held_expressions + tuple(full))
     source = render(
-        "model.c", **head,
+        "model.c", **head, SUPPORT=c_support(needed_support(every)),
         NAMES=",\n    ".join(_c_string(v.name) for v in layout.variables),
         UNITS=",\n    ".join(_c_string("" if v.unit is None else " " + v.unit) for v in layout.variables),
         STARTS=", ".join(_c_double(v.start) for v in layout.variables),

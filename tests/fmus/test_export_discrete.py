@@ -289,3 +289,26 @@ def test_fmu_state_round_trip_across_a_hit_reproduces_the_run(fmus, version):
     assert len(set(first[:, 2])) >= 4  # the discrete state moved over several hits
     fmu.terminate()
     fmu.freeInstance()
+
+
+@pytest.mark.parametrize("version", ["2.0", "3.0"])
+def test_uniform_noise_leaves_as_an_fmu_with_numpys_draws(tmp_path, version):
+    """A sampled source without states (UniformNoise's equations, PCG64 in the FMU's C): valid, and in
+    FMPy (co-simulation and model exchange) its held values are the block's draws, to the bit, with a
+    changed seed too."""
+    from blocks import UniformNoise
+    from fmus import export_fmu
+    path = export_fmu(UniformNoise([-0.5, 0.0], [2.0, 0.1], size=2, seed=7, sample_time=0.01, offset=0.02),
+                      tmp_path / f"noise{version[0]}.fmu", fmi_version=version)
+    assert validate_fmu(str(path)) == []
+    for seed in (7, 2**35 + 1):
+        block = UniformNoise([-0.5, 0.0], [2.0, 0.1], size=2, seed=seed, sample_time=0.01, offset=0.02)
+        for kind in ("CoSimulation", "ModelExchange"):
+            r = simulate_fmu(str(path), stop_time=0.3, output_interval=0.01, fmi_type=kind,
+                             start_values={"seed": float(seed)}, output=["y[1]", "y[2]"])
+            last = np.append(r["time"][1:] != r["time"][:-1], True)  # ME: FMPy logs an event's time twice
+            r = r[last]
+            hits = r["time"] >= 0.02 - 1e-12
+            assert np.all(r["y[1]"][~hits] == 0.0) and np.all(r["y[2]"][~hits] == 0.0)  # held start before the first hit
+            want = np.array([block.compute_outputs(t, None, None)[0] for t in r["time"][hits]])
+            assert np.array_equal(np.stack([r["y[1]"][hits], r["y[2]"][hits]], 1), want), (seed, kind)

@@ -21,7 +21,7 @@ from importlib.resources import files
 
 import sympy as sp
 
-from blocks.symbolic.ccode import c_statements, render
+from blocks.symbolic.ccode import c_statements, c_support, needed_support, render
 
 from ..nodes import block_of
 
@@ -113,6 +113,14 @@ def _template(model, kind) -> list[str]:
         parts[kind] = c_statements([sp.sympify(e) for e in exprs], [f"ZT{j}" for j in range(len(exprs))],
                                        prefix="x", indent="        ") if exprs else []
     return parts[kind]
+
+
+def _support(model) -> tuple[str, ...]:
+    """The support templates ``model``'s C calls (``pcg64_uniform``...), found once per model."""
+    parts = _TEMPLATES.setdefault(model, {})
+    if "support" not in parts:
+        parts["support"] = needed_support(model.output_expressions + model.evolution_expressions)
+    return parts["support"]
 
 
 @dataclass
@@ -311,7 +319,8 @@ class FusedSource:
         runs_c += [f"void derivatives{_SIGNATURE}", "{", *derivs, "}", ""]
         every = [line for comp, _ in self.components for line in code.get(comp[0], ())] + derivs
         template = files(__package__) / "templates" / "fused.c"
-        return render("fused.c", template.read_text(encoding="utf-8"), NX=str(max(self.c.n_states, 1)),
+        support = c_support(name for form in self.forms.values() for name in _support(form.model))
+        return render("fused.c", template.read_text(encoding="utf-8"), SUPPORT=support, NX=str(max(self.c.n_states, 1)),
                       NS=str(max(self.n_signals, 1)), NXD=str(max(self.n_dstates, 1)), RUNS="\n".join(runs_c),
                       EVAL="\n".join(every) if self.whole else "    (void)t; (void)X; (void)P; (void)S; (void)DX;",
                       UPDATES="\n".join(updates))

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from blocks import Abs, Constant, DeadZone, Gain, MinMax, RateLimiter, Sign, Sum, Switch
+from blocks import Abs, Constant, DeadZone, Gain, MinMax, RateLimiter, Sign, Sum, Switch, UniformNoise
 from blocks.robots.tracking import TrackingLaw
 from blocks.robots.unicycle import Unicycle
 from blocks.testing import check_block
@@ -27,6 +27,8 @@ CASES = {
     "MinMax max 1": lambda: MinMax("max", 1, size=3),
     "RateLimiter continuous": lambda: RateLimiter(2.0, -0.5, tau=0.01, y0=0.3, size=2),
     "RateLimiter discrete": lambda: RateLimiter(2.0, -0.5, sample_time=0.01, y0=0.3, size=2),
+    "UniformNoise": lambda: UniformNoise([-0.5, 0.0, 1.0], [1.0, 2.0, 1.0], size=3, seed=2**40 + 3,
+                                         sample_time=0.01, offset=0.005, unit="m"),
 }
 
 
@@ -58,12 +60,17 @@ def test_same_values_at_random_points(name, data):
     n = blk.n_states or blk.n_dstates
     x = data.draw(st.lists(floats, min_size=n, max_size=n)) if n else None
     t = data.draw(st.floats(0, 100))
+    if isinstance(blk, UniformNoise):  # near a hit k: the two round (t - offset) / Ts in their own arithmetic
+        t = blk.offset + (data.draw(st.integers(0, 10**6)) + data.draw(st.floats(-0.4, 0.4))) * blk.sample_time
     if isinstance(blk, Switch) and data.draw(st.booleans()):  # the control exactly at the threshold
         u["u2"][0] = blk.threshold
     got = form.evaluate(t, x, **u)
     want = {blk.outputs[0].name: x} if blk.outputs_are_states else blk.evaluate(t, x, **u)
     for port in want:
         assert np.allclose(got[port], want[port], rtol=1e-13, atol=1e-13), port
+    if isinstance(blk, UniformNoise):
+        assert np.array_equal(got["y"], want["y"])  # the same draws, to the bit
+        assert (form.sample_time, form.offset, form.n_dstates) == (blk.sample_time, blk.offset, 0)
     if blk.n_states:
         assert np.allclose(form.eval_derivatives(t, x, **u), blk.eval_derivatives(t, x, **u), rtol=1e-13, atol=1e-13)
     if blk.n_dstates:

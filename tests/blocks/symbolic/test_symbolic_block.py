@@ -76,7 +76,7 @@ def test_parameters_are_checked_and_named():
      "continuous states or discrete states, not both"),
     (dict(discrete_states=[State(x)], updates=[x]), "discrete states need a sample time > 0 s, got None"),
     (dict(discrete_states=[State(x)], updates=[x], sample_time=0.1, offset=-1.0), "offset = -1.0 s must be >= 0"),
-    (dict(states=[State(v)], derivatives=[v], sample_time=0.1), "a sample time needs discrete states"),
+    (dict(states=[State(v)], derivatives=[v], sample_time=0.1), "a model with continuous states has no sample time"),
     (dict(), "a model needs states, discrete states or outputs"),
     (dict(outputs=[Output("y", [t])]), r"uses unknown symbols \['t'\]"),
     (dict(discrete_states=[State(x)], updates=[x, x], sample_time=0.1), "2 update expressions for 1 states"),

@@ -116,10 +116,11 @@ def test_short_closed_loop_is_the_numpy_path(robot):
 
 @pytest.mark.skipif(not HAVE_CC, reason="needs a C compiler")
 def test_fused_closed_loop_is_the_numpy_path(tmp_path, monkeypatch):
-    """The whole loop (no noise block) in C: the model's equations, against the numpy path."""
+    """The whole loop in C, the seeded uncertainty too (its PCG64 draws in C): the model's equations,
+    against the numpy path."""
     monkeypatch.setenv("DIAGRAMS_CACHE", str(tmp_path))
     kw = dict(robot="dynamic", controller="ADFOFTSMC", offsets=np.array([[-0.2, 0.1], [-0.4, 0.0], [-0.2, -0.1]]),
-              z0=np.array([[0.1, 0.3], [-0.3, 0.2], [0.0, -0.3]]), sample_time=H, uncertainty=0.0,
+              z0=np.array([[0.1, 0.3], [-0.3, 0.2], [0.0, -0.3]]), sample_time=H, uncertainty=0.01, seed=3,
               fractional_options=SHORT_SOE, boundary_layer=0.05)
     sym_diagram = formation_diagram(graph(), **kw)
     compiled = compile_diagram(sym_diagram, H, backend="c")

@@ -203,3 +203,25 @@ def test_auto_keeps_python_where_only_single_blocks_would_fuse_between_python_on
     assert compile_diagram(d, 1e-3, backend="auto").backend == "python"
     assert compile_diagram(d, 1e-3, backend="c").backend == "c"
     assert compile_diagram(loop_diagram(), 1e-3, backend="auto").backend == "c"
+
+
+@pytest.mark.parametrize("period, offset", [(0.01, 0.0), (0.003, 0.002)])
+def test_uniform_noise_fuses_into_the_c_loop_with_numpys_draws(period, offset):
+    """The oscillator driven by seeded noise (UniformNoise's equations: PCG64 in C) under the sampled PI:
+    the whole loop in C, the noise's draws and so the whole run equal to the Python backend's bits."""
+    from blocks import UniformNoise
+    d = Diagram("noisy loop")
+    d.add("m", SymbolicBlock(oscillator()))
+    d.add("ctrl", SymbolicBlock(discrete_pi(0.01)))
+    d.add("noise", UniformNoise(-0.5, 0.5, seed=2**33 + 5, sample_time=period, offset=offset))
+    d.add("sum", Sum("++"))
+    d.connect("m.pos", "ctrl.e")
+    d.connect("ctrl.F", "sum.u1")
+    d.connect("noise.y", "sum.u2")
+    d.connect("sum.y", "m.F")
+    compiled = compile_diagram(d, 1e-3, backend="c")
+    assert compiled.native.whole and "noise" in compiled.native.fused
+    assert "pcg64_uniform" in compiled.native.source.text
+    ref = simulate(d, 0.5, 1e-3, backend="python")
+    same(ref, simulate(compiled, 0.5, 1e-3))
+    assert len(np.unique(ref["noise.y"])) > 0.5 / max(period, 0.01)  # a new draw every hit

@@ -14,6 +14,7 @@
  * registers across blocks and share the sin/cos of one value between the blocks that compute it.
  *
  * Placeholders:
+ *   @SUPPORT@  the C functions beyond math.h that the blocks' C calls (blocks.symbolic.ccode.c_support)
  *   @NX@, @NS@, @NXD@  sizes of X, S and XD (at least 1 each, to keep the arrays legal C)
  *   @RUNS@  the run functions: void run<r>(double t, const double *restrict X, const double *restrict P,
  *           double *restrict S, double *restrict DX)
@@ -25,6 +26,8 @@
 #define _USE_MATH_DEFINES
 #include <math.h>
 #include <string.h>
+
+@SUPPORT@
 
 #define NX @NX@
 #define NS @NS@
