@@ -23,8 +23,10 @@ from pathlib import Path
 
 __all__ = ["CompilerMissing", "BuildFailed", "find_compiler", "build_library", "FLAGS"]
 
-#: IEEE arithmetic as Python's: no fast-math, no contraction into FMA (bit-equal results).
-FLAGS = ("-O2", "-fPIC", "-shared", "-std=c99", "-fno-fast-math", "-ffp-contract=off", "-fno-strict-aliasing")
+#: IEEE arithmetic as Python's: no fast-math, no contraction into FMA (bit-equal results). -O1, not -O2:
+#: on the long straight-line functions of a fused diagram gcc -O2 takes about 1.6x as long (formation of
+#: 10 robots, 141 kB of C: 11.8 s against 7.5 s) for code no faster (the same bits either way).
+FLAGS = ("-O1", "-fPIC", "-shared", "-std=c99", "-fno-fast-math", "-ffp-contract=off", "-fno-strict-aliasing")
 
 _LOADED: dict[str, ctypes.CDLL] = {}  # by hash
 _KEYS: dict[tuple, str] = {}  # (compiler command, source) -> its hash
