@@ -26,7 +26,7 @@ EXPORTABLES = {
     "thesis.ch2.closed_loop": ("diagrams.scenarios.thesis.exportables:ch2_closed_loop",
                                "2.5.2's closed loop with FFOISM: leader, controller, robot, disturbances (2.40)-(2.41)"),
     "thesis.ch3.closed_loop": ("diagrams.scenarios.thesis.exportables:ch3_closed_loop",
-                               "3.5's hexagon with ADFOFTSMC (3.18)-(3.25) at 1 ms, five dynamic robots, no uncertainty"),
+                               "3.5's hexagon with ADFOFTSMC (3.18)-(3.25) at 1 ms, five dynamic robots, seeded uncertainty"),
     "thesis.ch4.dsm_controller": ("diagrams.scenarios.thesis.exportables:ch4_dsm_controller",
                                   "discrete sliding-mode formation controller DSM (4.17), T = 0.1 s"),
     "thesis.ch4.closed_loop": ("diagrams.scenarios.thesis.exportables:ch4_closed_loop",

@@ -46,11 +46,11 @@ def ch2_closed_loop() -> Diagram:
 
 
 def ch3_closed_loop() -> Diagram:
-    """Chapter 3's hexagon (3.5) with ADFOFTSMC (3.18)-(3.25) sampled at 1 ms, without the random
-    uncertainty (numpy's PCG64 draws have no equations): leader, distributed controller (its SOE
-    fractional states and adaptive estimates: 541 discrete states), five dynamic robots; outputs
-    their head points z and the controller's commands u."""
-    p = get("thesis.ch3.hexagon").params({"uncertainty": 0.0})
+    """Chapter 3's hexagon (3.5) with ADFOFTSMC (3.18)-(3.25) sampled at 1 ms, as the scenario runs it:
+    leader, distributed controller (its SOE fractional states and adaptive estimates: 541 discrete
+    states), five dynamic robots, the seeded uncertainty of (3.2) (numpy's PCG64 draws by index, in the
+    FMU's C; its seed a parameter); outputs their head points z and the controller's commands u."""
+    p = get("thesis.ch3.hexagon").params()
     d = hexagon_diagram(p, "ADFOFTSMC")
     d.expose_output("z", "robots.z")
     d.expose_output("u", "ctrl.u")
