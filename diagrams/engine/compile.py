@@ -33,6 +33,9 @@ from .backend import BACKENDS, choose_backend
 __all__ = ["Compiled", "compile_diagram", "ARRAY_MODE_STATES"]
 
 
+#: The attributes :meth:`Compiled._generate` sets (of a wholly fused diagram: at their first use).
+GENERATED = frozenset({"source", "ns", "checks", "major", "stage", "rk4_step", "loop_solvers", "probe"})
+
 #: Above this many continuous states the state is a numpy array; below, a list of floats.
 ARRAY_MODE_STATES = 24
 
@@ -75,7 +78,10 @@ class Compiled:
         self._layout()
         self._order()
         self.backend, self.native = choose_backend(self, backend)
-        self._generate()
+        # a wholly fused diagram's own loop is C: its Python functions are written at their first use
+        self._deferred = self.native is not None and self.native.whole
+        if not self._deferred:
+            self._generate()
 
     # -- checks and layout ---------------------------------------------------------
     def _validate(self):
@@ -185,6 +191,16 @@ class Compiled:
                 f"every evaluation (slow); {advice}")
 
     # -- code generation -------------------------------------------------------------
+    def __getattr__(self, name):
+        """The generated functions of a wholly fused diagram (:data:`GENERATED`), written at their
+        first use and armed for the run in progress (a run of its C loop never needs them)."""
+        if name in GENERATED and self.__dict__.get("_deferred"):
+            self._deferred = False
+            self._generate()
+            firstcheck.arm(self.ns, self.checks)
+            return getattr(self, name)
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
     def _generate(self):
         """The step functions (:mod:`diagrams.engine.codegen`), and the coupling they call."""
         self.source, ns = generate(self)
@@ -206,9 +222,10 @@ class Compiled:
             blk.start(t0)
         if self.native is not None:
             self.native.load_parameters()
-        firstcheck.arm(self.ns, self.checks)
-        for solver in self.loop_solvers:
-            solver.fresh = True
+        if not self._deferred:  # else nothing is generated yet: armed when it is
+            firstcheck.arm(self.ns, self.checks)
+            for solver in self.loop_solvers:
+                solver.fresh = True
         if self.cosim_blocks:
             self.cosim.reset(t_end)
         idx = {b: i for i, b in enumerate(self.blocks)}

@@ -26,7 +26,44 @@ _LONGS = np.dtype(f"i{ctypes.sizeof(_L)}")  # a C long array
 
 
 def _ptr(a: np.ndarray):
-    return a.ctypes.data_as(_PD)
+    """A ``double *`` to ``a``'s data (keeping ``a`` alive)."""
+    return ctypes.pointer(_D.from_buffer(a))
+
+
+class _Functions:
+    """The functions of one loaded library with their C prototypes, set once per library (a
+    diagram of the same structure compiled again reuses them)."""
+
+    def __init__(self, lib, n_runs: int):
+        self.runs = []
+        for i in range(n_runs):
+            fn = getattr(lib, f"run{i}")
+            fn.argtypes, fn.restype = [_D, _PD, _PD, _PD, _PD], None
+            self.runs.append(fn)
+        self.derivatives = lib.derivatives
+        self.derivatives.argtypes, self.derivatives.restype = [_D, _PD, _PD, _PD, _PD], None
+        self.eval = lib.fused_eval
+        self.eval.argtypes, self.eval.restype = [_D, _PD, _PD, _PD, _PD, _PD, _L, ctypes.c_int], None
+        self.steps = lib.fused_steps
+        self.steps.argtypes = [_D, _D, _L, _L, _L, ctypes.c_int, _PD, _PD, _PD, _PD, _VP, _L, _L, _VP, _VP, _VP,
+                               ctypes.POINTER(_L)]
+        self.steps.restype = _L
+        self.log = lib.fused_log
+        self.log.argtypes, self.log.restype = [_L, _PD, _L, _VP, _VP, _VP], None
+        self.step = lib.fused_step
+        self.step.argtypes = [_D, _L, _D, _D, ctypes.c_int, _PD, _PD, _PD, _PD]
+        self.step.restype = ctypes.c_int
+
+
+_FUNCTIONS: dict = {}  # id(library) -> its _Functions (the libraries stay loaded: compiler._LOADED)
+
+
+def _functions(lib, n_runs: int) -> _Functions:
+    found = _FUNCTIONS.get(id(lib))
+    if found is None or found.lib is not lib:
+        found = _FUNCTIONS[id(lib)] = _Functions(lib, n_runs)
+        found.lib = lib
+    return found
 
 
 class FusedProgram:
@@ -44,26 +81,13 @@ class FusedProgram:
         self.S = np.zeros(max(self.source.n_signals, 1))
         self.P = np.array(self.source.params or [0.0], dtype=float)
         self.args = (_ptr(self.X), _ptr(self.P), _ptr(self.S), _ptr(self.DX))
-        self.run_functions = []
-        for run in self.source.runs:
-            fn = getattr(self.lib, f"run{run.index}")
-            fn.argtypes, fn.restype = [_D, _PD, _PD, _PD, _PD], None
-            self.run_functions.append(fn)
-        self.derivatives = self.lib.derivatives
-        self.derivatives.argtypes, self.derivatives.restype = [_D, _PD, _PD, _PD, _PD], None
-        self._eval = self.lib.fused_eval
-        self._eval.argtypes, self._eval.restype = [_D, _PD, _PD, _PD, _PD, _PD, _L, ctypes.c_int], None
-        self._steps = self.lib.fused_steps
-        self._steps.argtypes = [_D, _D, _L, _L, _L, ctypes.c_int, _PD, _PD, _PD, _PD, _VP, _L, _L, _VP, _VP, _VP,
-                                ctypes.POINTER(_L)]
-        self._steps.restype = _L
-        self._log = self.lib.fused_log
-        self._log.argtypes, self._log.restype = [_L, _PD, _L, _VP, _VP, _VP], None
-        self._step = self.lib.fused_step
-        self._step.argtypes = [_D, _L, _D, _D, ctypes.c_int, _PD, _PD, _PD, _PD]
-        self._step.restype = ctypes.c_int
+        fns = _functions(self.lib, len(source.runs))
+        self.run_functions = fns.runs
+        self.derivatives = fns.derivatives
+        self._eval, self._steps, self._log, self._step = fns.eval, fns.steps, fns.log, fns.step
         self._xd = _ptr(self.XD)
         self._compiled = compiled
+        self._layouts: dict = {}  # keep -> the log layout (log_layout)
 
     @property
     def whole(self) -> bool:
@@ -101,6 +125,21 @@ class FusedProgram:
         """Room for ``n_rows`` logged points of the signals ``keep`` (indices; None: all)."""
         return LogBuffers(self, n_rows, keep)
 
+    def log_layout(self, keep=None):
+        """``(kept, sizes, (offsets address, sizes address))`` of the signals ``keep`` (indices; None:
+        all) for :class:`LogBuffers`: their indices in order, sizes, and the C long arrays of their
+        offsets into ``S`` and sizes (made once per selection)."""
+        key = None if keep is None else tuple(sorted(set(keep)))
+        layout = self._layouts.get(key)
+        if layout is None:
+            signals, offset = self._compiled.signals, self.source.sig_offset
+            kept = list(range(len(signals))) if key is None else list(key)
+            sizes = [signals[i].size for i in kept]
+            off = np.array([offset[(signals[i].block, signals[i].port)] for i in kept] or [0], dtype=_LONGS)
+            size = np.array(sizes or [0], dtype=_LONGS)
+            layout = self._layouts[key] = (kept, sizes, (off.ctypes.data, size.ctypes.data), (off, size))
+        return layout[:3]
+
     def fixed_steps(self, t0, dt, k_from, k_to, every, rk4, log: "LogBuffers", row0: int):
         """Master steps ``k_from .. k_to - 1`` from the state in ``X``; points logged into ``log``
         from row ``row0`` on; returns ``(rows, failed_at)`` (``failed_at`` = the point whose state is
@@ -125,19 +164,22 @@ class FusedProgram:
 
 class LogBuffers:
     """The C loop's log: a time array and one C-ordered ``(n_rows, size)`` array per kept signal,
-    written by the C code in place (their addresses, offsets into ``S`` and sizes as arguments)."""
+    written by the C code in place (their addresses, offsets into ``S`` and sizes as arguments).
+    They are views of one allocation: a run of the same length again gets memory the allocator
+    already has mapped (no page faults while the C loop writes), not one fresh array per signal."""
 
     def __init__(self, program: FusedProgram, n_rows: int, keep=None):
-        signals = program._compiled.signals
-        offset = program.source.sig_offset
-        kept = range(len(signals)) if keep is None else sorted(set(keep))
-        self.time = np.empty(n_rows)
-        self.data = {i: np.empty((n_rows, signals[i].size)) for i in kept}
-        self._off = np.array([offset[(signals[i].block, signals[i].port)] for i in kept] or [0], dtype=_LONGS)
-        self._size = np.array([signals[i].size for i in kept] or [0], dtype=_LONGS)
-        self._dst = np.array([a.ctypes.data for a in self.data.values()] or [0], dtype=np.uintp)
-        self.time_address = self.time.ctypes.data
-        self.args = (len(self.data), self._off.ctypes.data, self._size.ctypes.data, self._dst.ctypes.data)
+        kept, sizes, (offsets, size_array) = program.log_layout(keep)
+        block = np.empty(n_rows * (1 + sum(sizes)))
+        base, start, starts = block.ctypes.data, n_rows, []
+        self.time, self.data = block[:n_rows], {}
+        for i, size in zip(kept, sizes):
+            self.data[i] = block[start:start + n_rows * size].reshape(n_rows, size)
+            starts.append(base + block.itemsize * start)
+            start += n_rows * size
+        self._dst = (_VP * max(len(kept), 1))(*starts)  # each kept signal's first row
+        self.time_address = base
+        self.args = (len(kept), offsets, size_array, ctypes.addressof(self._dst))
 
     def logged(self, rows: int):
         """The first ``rows`` points, as a :class:`~diagrams.results.Logged` block."""
