@@ -47,13 +47,9 @@ class Result:
     def from_rows(cls, compiled, times, rows, keep=None) -> "Result":
         """The result of a run's logged ``rows`` (each the per-signal values of one point, whose time
         is the next of ``times``, or a :class:`Logged` block of points, used as it is)."""
-        order = {b: i for i, b in enumerate(compiled.order)}
-        idx = list(range(len(compiled.signals))) if keep is None else keep
-        idx.sort(key=lambda i: (order[compiled.signals[i].block], i))
         blocks = any(isinstance(r, Logged) for r in rows)
         sigs, units = {}, {}
-        for i in idx:
-            s = compiled.signals[i]
+        for i, s in compiled.result_signals(keep):
             if blocks:
                 data = (rows[0].data[i] if len(rows) == 1 else
                         np.concatenate([_part(r, i, s.size) for r in rows]))

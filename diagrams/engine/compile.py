@@ -135,6 +135,7 @@ class Compiled:
                               _steps(blk.offset, self.dt, f"offset of block {b!r}"))
         self.cosim_blocks = [b for b in self.sampled if self.blocks[b].cosim]
         self.hybrid = [b for b, blk in self.blocks.items() if blk.hybrid]
+        self._result_signals: dict = {}  # keep -> result_signals(keep)
         self.H = [None] * len(self.blocks)  # held outputs of the sampled blocks, by block index
         self.XD = [None] * len(self.blocks)  # discrete states, by block index
 
@@ -244,6 +245,18 @@ class Compiled:
                                    f"for {c - a} states")
             x.extend(x0.tolist())
         return np.array(x) if self.array_mode else x
+
+    def result_signals(self, keep=None) -> list:
+        """``[(index, Signal)]`` of a result's signals in evaluation order (``keep``: indices; None:
+        all; ties in signal order), made once per selection."""
+        key = None if keep is None else tuple(keep)
+        found = self._result_signals.get(key)
+        if found is None:
+            order = {b: i for i, b in enumerate(self.order)}
+            idx = sorted(range(len(self.signals)) if keep is None else keep,
+                         key=lambda i: (order[self.signals[i].block], i))
+            found = self._result_signals[key] = [(i, self.signals[i]) for i in idx]
+        return found
 
     def state_owner(self, i: int) -> str:
         for b, (a, c) in self.state_slice.items():

@@ -88,6 +88,8 @@ class FusedProgram:
         self._xd = _ptr(self.XD)
         self._compiled = compiled
         self._layouts: dict = {}  # keep -> the log layout (log_layout)
+        index = {b: i for i, b in enumerate(compiled.blocks)}
+        self._discrete = [(a, a + forms[b].n_dstates, index[b]) for b, a in source.discrete_offset.items()]
 
     @property
     def whole(self) -> bool:
@@ -110,9 +112,9 @@ class FusedProgram:
         self.load_parameters()
         self.X[:len(x0)] = x0
         self.S[:] = 0.0
-        c, idx = self._compiled, {b: i for i, b in enumerate(self._compiled.blocks)}
-        for b, a in self.source.discrete_offset.items():
-            self.XD[a:a + self.forms[b].n_dstates] = c.XD[idx[b]]
+        held = self._compiled.XD
+        for a, e, i in self._discrete:
+            self.XD[a:e] = held[i]
 
     def evaluate(self, t: float, x, k: int = -1) -> None:
         """Every signal at ``(t, x)`` into ``S`` (the derivatives into ``DX``), the sampled blocks
