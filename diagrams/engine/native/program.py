@@ -35,7 +35,7 @@ class _Functions:
     diagram of the same structure compiled again reuses them)."""
 
     def __init__(self, lib, n_runs: int):
-        self.runs = []
+        self.lib, self.runs = lib, []
         for i in range(n_runs):
             fn = getattr(lib, f"run{i}")
             fn.argtypes, fn.restype = [_D, _PD, _PD, _PD, _PD], None
@@ -62,7 +62,6 @@ def _functions(lib, n_runs: int) -> _Functions:
     found = _FUNCTIONS.get(id(lib))
     if found is None or found.lib is not lib:
         found = _FUNCTIONS[id(lib)] = _Functions(lib, n_runs)
-        found.lib = lib
     return found
 
 
@@ -140,7 +139,7 @@ class FusedProgram:
             off = np.array([offset[(signals[i].block, signals[i].port)] for i in kept] or [0], dtype=_LONGS)
             size = np.array(sizes or [0], dtype=_LONGS)
             layout = self._layouts[key] = (kept, sizes, (off.ctypes.data, size.ctypes.data), (off, size))
-        return layout[:3]
+        return layout[:3]  # (the last entry keeps the arrays at those addresses alive)
 
     def fixed_steps(self, t0, dt, k_from, k_to, every, rk4, log: "LogBuffers", row0: int):
         """Master steps ``k_from .. k_to - 1`` from the state in ``X``; points logged into ``log``
@@ -167,8 +166,9 @@ class FusedProgram:
 class LogBuffers:
     """The C loop's log: a time array and one C-ordered ``(n_rows, size)`` array per kept signal,
     written by the C code in place (their addresses, offsets into ``S`` and sizes as arguments).
-    They are views of one allocation: a run of the same length again gets memory the allocator
-    already has mapped (no page faults while the C loop writes), not one fresh array per signal."""
+    They are views of one allocation, which the allocator can hand back from a previous run's freed
+    log (an array per signal was mapped afresh at every run: page faults as the C loop wrote it).
+    A result keeps the whole block alive as long as one of its signals or its time is kept."""
 
     def __init__(self, program: FusedProgram, n_rows: int, keep=None):
         kept, sizes, (offsets, size_array) = program.log_layout(keep)
