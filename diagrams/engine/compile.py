@@ -33,6 +33,9 @@ from .backend import BACKENDS, choose_backend
 __all__ = ["Compiled", "compile_diagram", "ARRAY_MODE_STATES"]
 
 
+#: The attributes :meth:`Compiled._generate` sets (of a wholly fused diagram: at their first use).
+GENERATED = frozenset({"source", "ns", "checks", "major", "stage", "rk4_step", "loop_solvers", "probe"})
+
 #: Above this many continuous states the state is a numpy array; below, a list of floats.
 ARRAY_MODE_STATES = 24
 
@@ -75,7 +78,10 @@ class Compiled:
         self._layout()
         self._order()
         self.backend, self.native = choose_backend(self, backend)
-        self._generate()
+        # a wholly fused diagram's own loop is C: its Python functions are written at their first use
+        self._deferred = self.native is not None and self.native.whole
+        if not self._deferred:
+            self._generate()
 
     # -- checks and layout ---------------------------------------------------------
     def _validate(self):
@@ -129,6 +135,7 @@ class Compiled:
                               _steps(blk.offset, self.dt, f"offset of block {b!r}"))
         self.cosim_blocks = [b for b in self.sampled if self.blocks[b].cosim]
         self.hybrid = [b for b, blk in self.blocks.items() if blk.hybrid]
+        self._result_signals: dict = {}  # keep -> result_signals(keep)
         self.H = [None] * len(self.blocks)  # held outputs of the sampled blocks, by block index
         self.XD = [None] * len(self.blocks)  # discrete states, by block index
 
@@ -185,6 +192,16 @@ class Compiled:
                 f"every evaluation (slow); {advice}")
 
     # -- code generation -------------------------------------------------------------
+    def __getattr__(self, name):
+        """The generated functions of a wholly fused diagram (:data:`GENERATED`), written at their
+        first use and armed for the run in progress (a run of its C loop never needs them)."""
+        if name in GENERATED and self.__dict__.get("_deferred"):
+            self._deferred = False
+            self._generate()
+            firstcheck.arm(self.ns, self.checks)
+            return getattr(self, name)
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
     def _generate(self):
         """The step functions (:mod:`diagrams.engine.codegen`), and the coupling they call."""
         self.source, ns = generate(self)
@@ -206,9 +223,10 @@ class Compiled:
             blk.start(t0)
         if self.native is not None:
             self.native.load_parameters()
-        firstcheck.arm(self.ns, self.checks)
-        for solver in self.loop_solvers:
-            solver.fresh = True
+        if not self._deferred:  # else nothing is generated yet: armed when it is
+            firstcheck.arm(self.ns, self.checks)
+            for solver in self.loop_solvers:
+                solver.fresh = True
         if self.cosim_blocks:
             self.cosim.reset(t_end)
         idx = {b: i for i, b in enumerate(self.blocks)}
@@ -227,6 +245,18 @@ class Compiled:
                                    f"for {c - a} states")
             x.extend(x0.tolist())
         return np.array(x) if self.array_mode else x
+
+    def result_signals(self, keep=None) -> list:
+        """``[(index, Signal)]`` of a result's signals in evaluation order (``keep``: indices; None:
+        all; ties in signal order), made once per selection."""
+        key = None if keep is None else tuple(keep)
+        found = self._result_signals.get(key)
+        if found is None:
+            order = {b: i for i, b in enumerate(self.order)}
+            idx = sorted(range(len(self.signals)) if keep is None else keep,
+                         key=lambda i: (order[self.signals[i].block], i))
+            found = self._result_signals[key] = [(i, self.signals[i]) for i in idx]
+        return found
 
     def state_owner(self, i: int) -> str:
         for b, (a, c) in self.state_slice.items():
