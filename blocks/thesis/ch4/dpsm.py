@@ -6,6 +6,7 @@ The readings of the text are listed in :mod:`.dsm`.
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import daqp
@@ -17,6 +18,8 @@ from .parameters import N_INPUTS as _M, N_STATES as _N, check_matrix, check_psd
 
 __all__ = ["QP", "QPFailure", "DiscretePredictiveSlidingMode"]
 
+_EYE = np.eye(_N)
+
 _DAQP_EXIT = {
     -1: "infeasible",
     -2: "cycling",
@@ -27,6 +30,11 @@ _DAQP_EXIT = {
     -7: "time limit",
     -8: "unsupported",
 }
+
+
+def _clip(x, lo, hi):
+    """``np.clip(x, lo, hi, out=x)`` for finite x (a fifth of its call overhead)."""
+    return np.minimum(np.maximum(x, lo, out=x), hi, out=x)
 
 
 class QP(NamedTuple):
@@ -153,40 +161,50 @@ class DiscretePredictiveSlidingMode(SlidingModeBase):
         return lo, hi
 
     def _rebuild(self):
-        """F, H, G and the gains of f = M_e e - M_s vec(S_r) at the current A."""
+        """F, H, G and the gains of f = M_e e - M_s vec(S_r) at the current A (the closed-form
+        gains P_e, P_s on first use).  ``.dot`` is the BLAS call of ``@`` (same rounding) at half
+        its overhead: this runs at every sample with ``relinearise``."""
         A, B, C, Np, Nc = self.A, self.B, self.C, self.Np, self.Nc
         CAp = [C]  # C A^p, p = 0..Np
         for _ in range(Np):
-            CAp.append(CAp[-1] @ A)
-        F = np.vstack(CAp[1:])
+            CAp.append(CAp[-1].dot(A))
+        F = np.concatenate(CAp[1:])
+        CApB = [CAp[q].dot(B) for q in range(Np)]  # u(k+i) enters S(k+p) through C A^(p-1-i) B
         H = np.zeros((_M * Np, _M * Nc))
         for p in range(1, Np + 1):  # row block of S(k+p)
-            for i in range(p):  # u(k+i) enters through C A^(p-1-i) B
+            for i in range(p):
                 j = min(i, Nc - 1)
-                H[_M * (p - 1) : _M * p, _M * j : _M * (j + 1)] += CAp[p - 1 - i] @ B
-        G = H.T @ self.Q @ H + self.R
+                H[_M * (p - 1) : _M * p, _M * j : _M * (j + 1)] += CApB[p - 1 - i]
+        HtQ = H.T.dot(self.Q)
+        G = HtQ.dot(H) + self.R
         G = 0.5 * (G + G.T)
         try:
-            L = np.linalg.cholesky(G)
+            np.linalg.cholesky(G)
         except np.linalg.LinAlgError:
             raise ValueError(
                 "H'QH + R is not positive definite for Q, R as given "
                 f"(eigenvalues {np.linalg.eigvalsh(G).tolist()}); make R positive definite"
             ) from None
         if self.equivalent == "hold":
-            K_eq = -self._CB_inv @ (C @ (A - np.eye(_N)))
+            K_eq = -self._CB_inv.dot(C.dot(A - _EYE))
         else:
-            K_eq = -self._CB_inv @ (C @ A)
-        HtQ = H.T @ self.Q
+            K_eq = -self._CB_inv.dot(C.dot(A))
         self.F, self.H, self.G, self._K_eq = F, H, G, K_eq
-        self._M_e = HtQ @ F - self.R @ np.tile(K_eq, (Nc, 1))
+        self._M_e = HtQ.dot(F) - self.R.dot(np.concatenate([K_eq] * Nc))
         self._M_s = HtQ
-        Linv = np.linalg.inv(L)
-        Ginv = Linv.T @ Linv
-        self._P_e = -Ginv @ self._M_e  # closed form U* = P_e e + P_s vec(S_r)
-        self._P_s = Ginv @ self._M_s
+        self._P = None
         if self.solver == "qp":
             self._setup_daqp()
+        else:
+            self._closed_form_gains()
+
+    def _closed_form_gains(self):
+        """(P_e, P_s) of the closed form U* = P_e e + P_s vec(S_r) (4.25)."""
+        if self._P is None:
+            Linv = np.linalg.inv(np.linalg.cholesky(self.G))
+            Ginv = Linv.T @ Linv
+            self._P = (-Ginv @ self._M_e, Ginv @ self._M_s)
+        return self._P
 
     def _setup_daqp(self):
         nU = _M * self.Nc
@@ -208,7 +226,7 @@ class DiscretePredictiveSlidingMode(SlidingModeBase):
 
     def _linear_term(self, e, s_r):
         np.dot(self._M_e, e, out=self._f)
-        self._f -= self._M_s @ s_r.ravel()
+        self._f -= self._M_s.dot(s_r.ravel())
         return self._f
 
     def _box(self, u_d):
@@ -217,7 +235,7 @@ class DiscretePredictiveSlidingMode(SlidingModeBase):
 
     def reference(self, e):
         """S_r(k+1..k+Np) of (4.18) from S_r(k) = C e; shape (Np, 2)."""
-        return reference_sliding_trajectory(self.C @ e, self.q_s, self.eps, self.Ts, self.Np)
+        return reference_sliding_trajectory(self.C.dot(e), self.q_s, self.eps, self.Ts, self.Np)
 
     def equivalent_control(self, e, v_d, w_d):
         """u_eq(k) of (4.23) (reading per ``equivalent``), shape (2,)."""
@@ -242,7 +260,8 @@ class DiscretePredictiveSlidingMode(SlidingModeBase):
     def unconstrained_plan(self, e, v_d, w_d):
         """Closed-form optimum (4.25) ignoring limits; shape (Nc, 2)."""
         e, _, _ = self._inputs(e, v_d, w_d)
-        U = self._P_e @ e + self._P_s @ self.reference(e).ravel()
+        P_e, P_s = self._closed_form_gains()
+        U = P_e @ e + P_s @ self.reference(e).ravel()
         return U.reshape(self.Nc, _M)
 
     def plan(self, e, v_d, w_d):
@@ -259,12 +278,12 @@ class DiscretePredictiveSlidingMode(SlidingModeBase):
         if flag < 0:
             raise QPFailure(flag, self._lb, self._ub)
         x, _, flag, _ = m.solve()
-        if flag < 1 or not np.all(np.isfinite(x)):
+        if flag < 1 or not all(map(math.isfinite, x.tolist())):
             raise QPFailure(flag, self._lb, self._ub)
         tol = 1e-8 * (1.0 + np.abs(x))
-        if np.any(x < self._lb - tol) or np.any(x > self._ub + tol):
+        if ((x < self._lb - tol) | (x > self._ub + tol)).any():
             raise QPFailure(flag, self._lb, self._ub)
-        np.clip(x, self._lb, self._ub, out=x)  # rounding-level only
+        _clip(x, self._lb, self._ub)  # rounding-level only
         return x.reshape(self.Nc, _M)
 
     def control(self, e, v_d, w_d):
@@ -276,4 +295,4 @@ class DiscretePredictiveSlidingMode(SlidingModeBase):
         [u_min, u_max] (4.27)."""
         u_c = self.control(e, v_d, w_d)
         u = feedforward(e, v_d, w_d) + u_c
-        return np.clip(u, self.u_min, self.u_max, out=u)
+        return _clip(u, self.u_min, self.u_max)

@@ -45,7 +45,7 @@ def reference_sliding_trajectory(s, q_s, eps, Ts, Np):
     out = np.empty((Np, len(s)))
     cur = np.asarray(s, dtype=float)
     for p in range(Np):
-        cur = reaching_law_step(cur, q_s, eps, Ts)
+        cur = cur - Ts * q_s.dot(cur) - Ts * eps.dot(np.sign(cur))  # reaching_law_step, inlined
         out[p] = cur
     return out
 
@@ -60,17 +60,21 @@ class SlidingModeBase:
         self.discretisation = check_discretisation(discretisation)
         self.relinearise = bool(relinearise)
         self._point = None
+        self._B_entries = None  # B (as lists) at which _CB_inv was computed
         self._linearise(check_scalar(v_ref, "v_ref"), check_scalar(w_ref, "w_ref"))
 
     def _linearise(self, v, w):
         A, B = discrete_error_model(v, w, self.Ts, self.discretisation)
-        CB = self.C @ B
-        if np.linalg.cond(CB) > 1e12:
-            raise ValueError(
-                f"C B is singular for C={self.C.tolist()}, Ts={self.Ts}: "
-                f"C B = {CB.tolist()}; (4.17) needs (CB)^-1"
-            )
-        self.A, self.B, self._CB_inv = A, B, np.linalg.inv(CB)
+        entries = B.tolist()
+        if entries != self._B_entries:  # (CB)^-1 only when B moves: never for Euler, whose B is -Ts B_c
+            CB = self.C @ B
+            if np.linalg.cond(CB) > 1e12:
+                raise ValueError(
+                    f"C B is singular for C={self.C.tolist()}, Ts={self.Ts}: "
+                    f"C B = {CB.tolist()}; (4.17) needs (CB)^-1"
+                )
+            self._CB_inv, self._B_entries = np.linalg.inv(CB), entries
+        self.A, self.B = A, B
         self._point = (v, w)
         self._rebuild()
 

@@ -29,7 +29,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .discretisation import discrete_matrices
-from .parameters import check_discretisation, check_scalar, check_vector
+from .parameters import check_discretisation, check_scalar, vector_floats
 
 __all__ = ["FollowerError", "desired_motion", "formation_error", "feedforward", "error_dynamics",
            "linearise", "discretise", "discrete_error_model"]
@@ -48,25 +48,26 @@ def _wrap(angle):
     return math.atan2(math.sin(angle), math.cos(angle))
 
 
+def _desired_floats(q_l, u_l, L_d, psi_d, du_l):
+    """(p_d, dp_d, ddp_d) of :func:`desired_motion` as tuples of Python floats."""
+    x_l, y_l, th = vector_floats(q_l, 3, "q_l")
+    v, w = vector_floats(u_l, 2, "u_l")
+    dv, dw = vector_floats(du_l, 2, "du_l")
+    L = check_scalar(L_d, "L_d")
+    a = th + check_scalar(psi_d, "psi_d")
+    c, s, ca, sa = math.cos(th), math.sin(th), math.cos(a), math.sin(a)
+    p = (x_l + L * ca, y_l + L * sa)
+    dp = (v * c - L * w * sa, v * s + L * w * ca)
+    ddp = (dv * c - v * w * s - L * dw * sa - L * w * w * ca,
+           dv * s + v * w * c + L * dw * ca - L * w * w * sa)
+    return p, dp, ddp
+
+
 def desired_motion(q_l, u_l, L_d, psi_d, du_l=(0.0, 0.0)):
     """Desired follower point p_d of (4.4) and its first two time derivatives,
     for a leader obeying (4.2) with velocities u_l = (v_l, w_l) and
     accelerations du_l.  Returns (p_d, dp_d, ddp_d), each of shape (2,)."""
-    x_l, y_l, th = check_vector(q_l, 3, "q_l")
-    v, w = check_vector(u_l, 2, "u_l")
-    dv, dw = check_vector(du_l, 2, "du_l")
-    L = check_scalar(L_d, "L_d")
-    a = th + check_scalar(psi_d, "psi_d")
-    c, s, ca, sa = math.cos(th), math.sin(th), math.cos(a), math.sin(a)
-    p = np.array([x_l + L * ca, y_l + L * sa])
-    dp = np.array([v * c - L * w * sa, v * s + L * w * ca])
-    ddp = np.array(
-        [
-            dv * c - v * w * s - L * dw * sa - L * w * w * ca,
-            dv * s + v * w * c + L * dw * ca - L * w * w * sa,
-        ]
-    )
-    return p, dp, ddp
+    return tuple(np.array(z) for z in _desired_floats(q_l, u_l, L_d, psi_d, du_l))
 
 
 def formation_error(q_l, u_l, q_f, L_d, psi_d, du_l=(0.0, 0.0), reverse=False):
@@ -74,10 +75,14 @@ def formation_error(q_l, u_l, q_f, L_d, psi_d, du_l=(0.0, 0.0), reverse=False):
     theta_d = atan2(dy_d, dx_d) + kappa pi (kappa = 1 if ``reverse``; the
     printed ``atan2(dy_d, dx_d + kappa pi)`` misplaces the bracket),
     v_d = -+|dp_d|, w_d = (dx ddy - dy ddx)/|dp_d|^2.  Raises ValueError when
-    the desired point is at rest (theta_d undefined)."""
-    x_f, y_f, th_f = check_vector(q_f, 3, "q_f")
-    p, dp, ddp = desired_motion(q_l, u_l, L_d, psi_d, du_l)
-    speed2 = float(dp @ dp)
+    the desired point is at rest (theta_d undefined).
+
+    Scalar arithmetic on Python floats (called at every sample and every logged
+    point); |dp_d|^2 is numpy's dot, as the array version computed it."""
+    x_f, y_f, th_f = vector_floats(q_f, 3, "q_f")
+    p, dp, ddp = _desired_floats(q_l, u_l, L_d, psi_d, du_l)
+    dpa = np.array(dp)
+    speed2 = float(dpa.dot(dpa))  # BLAS' dot (it rounds differently from dp0*dp0 + dp1*dp1)
     if not speed2 > 1e-24:
         raise ValueError(
             f"desired point is at rest (|dp_d|^2={speed2:g} for q_l={q_l!r}, u_l={u_l!r}): "
@@ -86,7 +91,7 @@ def formation_error(q_l, u_l, q_f, L_d, psi_d, du_l=(0.0, 0.0), reverse=False):
     kappa = 1.0 if reverse else 0.0
     th_d = _wrap(math.atan2(dp[1], dp[0]) + kappa * math.pi)
     v_d = (-1.0 if reverse else 1.0) * math.sqrt(speed2)
-    w_d = float(dp[0] * ddp[1] - dp[1] * ddp[0]) / speed2
+    w_d = (dp[0] * ddp[1] - dp[1] * ddp[0]) / speed2
     c, s = math.cos(th_f), math.sin(th_f)
     dx, dy = p[0] - x_f, p[1] - y_f
     e = np.array([c * dx + s * dy, -s * dx + c * dy, _wrap(th_d - th_f)])

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-__all__ = ["THESIS_GAINS", "DEFAULT_TS", "N_STATES", "N_INPUTS", "check_vector", "check_scalar", "check_matrix",
+__all__ = ["THESIS_GAINS", "DEFAULT_TS", "N_STATES", "N_INPUTS", "check_vector", "vector_floats", "check_scalar", "check_matrix",
            "check_psd", "check_C", "check_reaching", "check_discretisation"]
 
 #: Controller parameters of section 4.4 (q_s, Q read as 2x2; limits (4.27)).
@@ -35,9 +35,27 @@ def check_vector(value, n, name):
     v = np.asarray(value, dtype=float)
     if v.shape != (n,):
         raise ValueError(f"{name} must have shape ({n},), got shape {v.shape}: {value!r}")
-    if not np.all(np.isfinite(v)):
+    if not all(map(math.isfinite, v.tolist())):  # (np.all(np.isfinite(v)) costs 5 us a call)
         raise ValueError(f"{name} must be finite, got {value!r}")
     return v
+
+
+def vector_floats(value, n, name):
+    """check_vector's vector as a list of n Python floats; a list or tuple of ints and floats,
+    or a float array of shape (n,), without building an array (the per-sample path)."""
+    kind = type(value)
+    if kind is np.ndarray and value.dtype == np.float64 and value.shape == (n,):
+        out = value.tolist()
+    elif (kind is list or kind is tuple) and len(value) == n and _REALS.issuperset(map(type, value)):
+        out = list(map(float, value))
+    else:
+        return check_vector(value, n, name).tolist()
+    if not all(map(math.isfinite, out)):
+        check_vector(value, n, name)  # raises, naming ``name``
+    return out
+
+
+_REALS = frozenset((float, int, np.float64))
 
 
 def check_scalar(value, name, *, positive=False):
