@@ -137,6 +137,7 @@ class DiscretePredictiveSlidingMode(SlidingModeBase):
         self._lb = np.empty(nU)
         self._ub = np.empty(nU)
         self._daqp = None
+        self._H_index, self._H_sums = self._H_layout(self.Np, self.Nc)
         super().__init__(Ts, C, q_s, eps, v_ref, w_ref, discretisation, relinearise)
 
     @staticmethod
@@ -169,12 +170,8 @@ class DiscretePredictiveSlidingMode(SlidingModeBase):
         for _ in range(Np):
             CAp.append(CAp[-1].dot(A))
         F = np.concatenate(CAp[1:])
-        CApB = [CAp[q].dot(B) for q in range(Np)]  # u(k+i) enters S(k+p) through C A^(p-1-i) B
-        H = np.zeros((_M * Np, _M * Nc))
-        for p in range(1, Np + 1):  # row block of S(k+p)
-            for i in range(p):
-                j = min(i, Nc - 1)
-                H[_M * (p - 1) : _M * p, _M * j : _M * (j + 1)] += CApB[p - 1 - i]
+        CApB = np.array([CAp[q].dot(B) for q in range(Np)])  # u(k+i) enters S(k+p) via C A^(p-1-i) B
+        H = self._assemble_H(CApB)
         HtQ = H.T.dot(self.Q)
         G = HtQ.dot(H) + self.R
         G = 0.5 * (G + G.T)
@@ -197,6 +194,35 @@ class DiscretePredictiveSlidingMode(SlidingModeBase):
             self._setup_daqp()
         else:
             self._closed_form_gains()
+
+    def _assemble_H(self, CApB):
+        """H of (4.21) from its blocks C A^q B, q = 0..Np-1 (shape (Np, 2, 2)): block (p, j) is the
+        sum of C A^(p-1-i) B over the moves i < p held as move j = min(i, Nc - 1), added in
+        increasing i onto zero (the rounding of the block-by-block loop; 0 + X turns -0 into +0)."""
+        Np, Nc = self.Np, self.Nc
+        stack = [np.zeros((1, _M, _M)), CApB + 0.0]
+        for terms in self._H_sums:  # the held last move's blocks: several terms
+            acc = CApB[terms[0]] + 0.0
+            for q in terms[1:]:
+                acc = acc + CApB[q]
+            stack.append(acc[None])
+        blocks = np.concatenate(stack)[self._H_index]  # (Np, Nc, 2, 2)
+        return blocks.transpose(0, 2, 1, 3).reshape(_M * Np, _M * Nc)
+
+    @staticmethod
+    def _H_layout(Np, Nc):
+        """(index, sums): H's block (p, j) is entry index[p, j] of [0, C A^q B (q = 0..Np-1), the sums],
+        each sum a list of q in the order they are added."""
+        index, sums = np.zeros((Np, Nc), dtype=np.intp), []
+        for p in range(1, Np + 1):
+            for j in range(Nc):
+                qs = [p - 1 - i for i in range(p) if min(i, Nc - 1) == j]
+                if len(qs) == 1:
+                    index[p - 1, j] = 1 + qs[0]
+                elif qs:
+                    index[p - 1, j] = 1 + Np + len(sums)
+                    sums.append(qs)
+        return index, sums
 
     def _closed_form_gains(self):
         """(P_e, P_s) of the closed form U* = P_e e + P_s vec(S_r) (4.25)."""

@@ -139,8 +139,9 @@ def error_series(res, p):
     follower signals (not the controller's held sample); shape (N, 3)."""
     q_l, U_l, q_f = res["leader.q"], res["leader.U"], res["follower.q"]
     dU = res["leader.dU"] if "leader.dU" in res else np.zeros_like(U_l)
-    return np.array([formation_error(q_l[i], U_l[i], q_f[i], p["L_d"], p["psi_d"], dU[i]).e
-                     for i in range(len(res.time))])
+    L_d, psi_d = p["L_d"], p["psi_d"]
+    rows = zip(q_l.tolist(), U_l.tolist(), q_f.tolist(), dU.tolist())  # lists: formation_error's fast path
+    return np.array([formation_error(a, b, c, L_d, psi_d, d).e for a, b, c, d in rows]).reshape(-1, 3)
 
 
 def variant_metrics(res, p):
