@@ -106,3 +106,19 @@ def test_comparison_files(tmp_path):
             "result_DSM.csv", "result_DPSM.csv"} <= files
     met = json.loads((tmp_path / "metrics.json").read_text())
     assert set(met["thesis"]) == {"DSM", "DPSM"} and set(met["thesis"]["DSM"]) == set(INDEX_NAMES)
+
+
+@pytest.mark.parametrize("name", ["thesis.ch4.figure_eight", "thesis.ch4.comparison"])
+def test_error_series_is_formation_error_at_every_logged_row(name):
+    """error_series (the metrics' e) row by row from the logged arrays, with and without dU_l."""
+    from blocks.thesis.ch4.error_model import formation_error
+    from diagrams.scenarios.thesis.ch4 import error_series
+
+    run = run_scenario(name, {"t_end": 0.5}, figures=False)
+    p = run["params"]
+    for res in run["results"].values():
+        dU = res["leader.dU"] if "leader.dU" in res else np.zeros_like(res["leader.U"])
+        want = [formation_error(res["leader.q"][i], res["leader.U"][i], res["follower.q"][i], p["L_d"], p["psi_d"],
+                                dU[i]).e for i in range(len(res.time))]
+        got = error_series(res, p)
+        assert got.shape == (len(res.time), 3) and np.array_equal(got, np.array(want))
