@@ -120,6 +120,7 @@ class DiscretePredictiveSlidingMode(SlidingModeBase):
             raise ValueError(f"equivalent must be 'hold' or 'deadbeat', got {equivalent!r}")
         self.equivalent = equivalent
         self.u_min, self.u_max = self._limits(u_min, u_max)
+        self._limit_floats = (self.u_min.tolist(), self.u_max.tolist())
         limited = bool(np.isfinite(self.u_min).any() or np.isfinite(self.u_max).any())
         if solver not in ("auto", "qp", "closed_form"):
             raise ValueError(f"solver must be 'auto', 'qp' or 'closed_form', got {solver!r}")
@@ -256,8 +257,9 @@ class DiscretePredictiveSlidingMode(SlidingModeBase):
         return self._f
 
     def _box(self, u_d):
-        self._lb.reshape(self.Nc, _M)[:] = self.u_min - u_d
-        self._ub.reshape(self.Nc, _M)[:] = self.u_max - u_d
+        ((lo0, lo1), (hi0, hi1)), (d0, d1) = self._limit_floats, u_d.tolist()
+        self._lb[:] = [lo0 - d0, lo1 - d1] * self.Nc
+        self._ub[:] = [hi0 - d0, hi1 - d1] * self.Nc
 
     def reference(self, e):
         """S_r(k+1..k+Np) of (4.18) from S_r(k) = C e; shape (Np, 2)."""
@@ -306,9 +308,10 @@ class DiscretePredictiveSlidingMode(SlidingModeBase):
         x, _, flag, _ = m.solve()
         if flag < 1 or not all(map(math.isfinite, x.tolist())):
             raise QPFailure(flag, self._lb, self._ub)
-        tol = 1e-8 * (1.0 + np.abs(x))
-        if ((x < self._lb - tol) | (x > self._ub + tol)).any():
-            raise QPFailure(flag, self._lb, self._ub)
+        for xi, lo, hi in zip(x.tolist(), self._lb.tolist(), self._ub.tolist()):
+            tol = 1e-8 * (1.0 + abs(xi))
+            if xi < lo - tol or xi > hi + tol:
+                raise QPFailure(flag, self._lb, self._ub)
         _clip(x, self._lb, self._ub)  # rounding-level only
         return x.reshape(self.Nc, _M)
 

@@ -41,7 +41,18 @@ def reaching_law_step(s, q_s, eps, Ts):
 
 def reference_sliding_trajectory(s, q_s, eps, Ts, Np):
     """Reference S_r(k+1..k+Np) of (4.18) from S_r(k) = s; shape (Np, 2).
-    q_s and eps are 2x2 arrays."""
+    q_s and eps are 2x2 arrays.  Diagonal q_s and eps (the thesis'): on Python floats, each
+    product of the matrix-vector products having one non-zero term (the same values)."""
+    (q0, q01), (q10, q1) = q_s.tolist()
+    (e0, e01), (e10, e1) = eps.tolist()
+    if q01 == q10 == e01 == e10 == 0.0:
+        s0, s1 = (float(v) for v in s)
+        rows = []
+        for _ in range(Np):
+            s0 = s0 - Ts * (q0 * s0) - Ts * (e0 * ((s0 > 0.0) - (s0 < 0.0)))
+            s1 = s1 - Ts * (q1 * s1) - Ts * (e1 * ((s1 > 0.0) - (s1 < 0.0)))
+            rows.append((s0, s1))
+        return np.array(rows)
     out = np.empty((Np, len(s)))
     cur = np.asarray(s, dtype=float)
     for p in range(Np):

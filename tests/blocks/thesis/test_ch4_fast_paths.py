@@ -69,11 +69,17 @@ def test_formation_error_names_its_bad_inputs():
         formation_error([0, 0, 0], [1.0, 0.0], [1, 1, 0], math.inf, 0.0)
 
 
-def test_reference_trajectory_equals_the_reaching_law_iterated():
-    for _ in range(200):
-        q_s = (lambda m: m @ m.T)(RNG.normal(size=(2, 2))) * RNG.uniform(0, 5)
-        eps = np.diag(RNG.uniform(0, 1e-2, size=2))
-        s = RNG.normal(size=2) * RNG.choice([1e-3, 1.0])
+@pytest.mark.parametrize("diagonal", [True, False])
+def test_reference_trajectory_equals_the_reaching_law_iterated(diagonal):
+    """Diagonal gains (the thesis') take the Python-float path, others numpy's."""
+    for k in range(300):
+        if diagonal:
+            q_s, eps = np.diag(RNG.uniform(0, 10, size=2)), np.diag(RNG.uniform(0, 1e-2, size=2))
+        else:
+            q_s = (lambda m: m @ m.T)(RNG.normal(size=(2, 2))) * RNG.uniform(0, 5)
+            eps = np.diag(RNG.uniform(0, 1e-2, size=2)) if k % 2 else (lambda m: m @ m.T)(RNG.normal(size=(2, 2)))
+        s = RNG.normal(size=2) * RNG.choice([1e-5, 1e-3, 1.0])
+        s[RNG.random(2) < 0.1] = 0.0  # sign(0) = 0
         Ts, Np = RNG.uniform(0.01, 0.1), int(RNG.integers(1, 6))
         assert np.array_equal(reference_sliding_trajectory(s, q_s, eps, Ts, Np),
                               old.reference_sliding_trajectory(s, q_s, eps, Ts, Np))
