@@ -177,7 +177,7 @@ class DiscretePredictiveSlidingMode(SlidingModeBase):
         G = HtQ.dot(H) + self.R
         G = 0.5 * (G + G.T)
         try:
-            np.linalg.cholesky(G)
+            self._L = np.linalg.cholesky(G)
         except np.linalg.LinAlgError:
             raise ValueError(
                 "H'QH + R is not positive definite for Q, R as given "
@@ -228,7 +228,7 @@ class DiscretePredictiveSlidingMode(SlidingModeBase):
     def _closed_form_gains(self):
         """(P_e, P_s) of the closed form U* = P_e e + P_s vec(S_r) (4.25)."""
         if self._P is None:
-            Linv = np.linalg.inv(np.linalg.cholesky(self.G))
+            Linv = np.linalg.inv(self._L)
             Ginv = Linv.T @ Linv
             self._P = (-Ginv @ self._M_e, Ginv @ self._M_s)
         return self._P

@@ -46,7 +46,7 @@ def reference_sliding_trajectory(s, q_s, eps, Ts, Np):
     (q0, q01), (q10, q1) = q_s.tolist()
     (e0, e01), (e10, e1) = eps.tolist()
     if q01 == q10 == e01 == e10 == 0.0:
-        s0, s1 = (float(v) for v in s)
+        s0, s1 = np.asarray(s, dtype=float).tolist()
         rows = []
         for _ in range(Np):
             s0 = s0 - Ts * (q0 * s0) - Ts * (e0 * ((s0 > 0.0) - (s0 < 0.0)))
@@ -56,7 +56,7 @@ def reference_sliding_trajectory(s, q_s, eps, Ts, Np):
     out = np.empty((Np, len(s)))
     cur = np.asarray(s, dtype=float)
     for p in range(Np):
-        cur = cur - Ts * q_s.dot(cur) - Ts * eps.dot(np.sign(cur))  # reaching_law_step, inlined
+        cur = reaching_law_step(cur, q_s, eps, Ts)
         out[p] = cur
     return out
 

@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 
-__all__ = ["THESIS_GAINS", "DEFAULT_TS", "N_STATES", "N_INPUTS", "check_vector", "vector_floats", "check_scalar", "check_matrix",
-           "check_psd", "check_C", "check_reaching", "check_discretisation"]
+__all__ = ["THESIS_GAINS", "DEFAULT_TS", "N_STATES", "N_INPUTS", "check_vector", "vector_floats", "check_scalar",
+           "check_matrix", "check_psd", "check_C", "check_reaching", "check_discretisation"]
 
 #: Controller parameters of section 4.4 (q_s, Q read as 2x2; limits (4.27)).
 THESIS_GAINS = {
@@ -40,6 +40,9 @@ def check_vector(value, n, name):
     return v
 
 
+_REALS = frozenset((float, int, np.float64))  # the element types vector_floats takes as they are
+
+
 def vector_floats(value, n, name):
     """check_vector's vector as a list of n Python floats; a list or tuple of ints and floats,
     or a float array of shape (n,), without building an array (the per-sample path)."""
@@ -53,9 +56,6 @@ def vector_floats(value, n, name):
     if not all(map(math.isfinite, out)):
         check_vector(value, n, name)  # raises, naming ``name``
     return out
-
-
-_REALS = frozenset((float, int, np.float64))
 
 
 def check_scalar(value, name, *, positive=False):
