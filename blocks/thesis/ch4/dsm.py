@@ -41,7 +41,18 @@ def reaching_law_step(s, q_s, eps, Ts):
 
 def reference_sliding_trajectory(s, q_s, eps, Ts, Np):
     """Reference S_r(k+1..k+Np) of (4.18) from S_r(k) = s; shape (Np, 2).
-    q_s and eps are 2x2 arrays."""
+    q_s and eps are 2x2 arrays.  Diagonal q_s and eps (the thesis'): on Python floats, each
+    product of the matrix-vector products having one non-zero term (the same values)."""
+    (q0, q01), (q10, q1) = q_s.tolist()
+    (e0, e01), (e10, e1) = eps.tolist()
+    if q01 == q10 == e01 == e10 == 0.0:
+        s0, s1 = np.asarray(s, dtype=float).tolist()
+        rows = []
+        for _ in range(Np):
+            s0 = s0 - Ts * (q0 * s0) - Ts * (e0 * ((s0 > 0.0) - (s0 < 0.0)))
+            s1 = s1 - Ts * (q1 * s1) - Ts * (e1 * ((s1 > 0.0) - (s1 < 0.0)))
+            rows.append((s0, s1))
+        return np.array(rows)
     out = np.empty((Np, len(s)))
     cur = np.asarray(s, dtype=float)
     for p in range(Np):
@@ -60,17 +71,21 @@ class SlidingModeBase:
         self.discretisation = check_discretisation(discretisation)
         self.relinearise = bool(relinearise)
         self._point = None
+        self._B_entries = None  # B (as lists) at which _CB_inv was computed
         self._linearise(check_scalar(v_ref, "v_ref"), check_scalar(w_ref, "w_ref"))
 
     def _linearise(self, v, w):
         A, B = discrete_error_model(v, w, self.Ts, self.discretisation)
-        CB = self.C @ B
-        if np.linalg.cond(CB) > 1e12:
-            raise ValueError(
-                f"C B is singular for C={self.C.tolist()}, Ts={self.Ts}: "
-                f"C B = {CB.tolist()}; (4.17) needs (CB)^-1"
-            )
-        self.A, self.B, self._CB_inv = A, B, np.linalg.inv(CB)
+        entries = B.tolist()
+        if entries != self._B_entries:  # (CB)^-1 only when B moves: never for Euler, whose B is -Ts B_c
+            CB = self.C @ B
+            if np.linalg.cond(CB) > 1e12:
+                raise ValueError(
+                    f"C B is singular for C={self.C.tolist()}, Ts={self.Ts}: "
+                    f"C B = {CB.tolist()}; (4.17) needs (CB)^-1"
+                )
+            self._CB_inv, self._B_entries = np.linalg.inv(CB), entries
+        self.A, self.B = A, B
         self._point = (v, w)
         self._rebuild()
 
