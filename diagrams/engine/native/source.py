@@ -243,6 +243,15 @@ class FusedSource:
         pre = set(self.c.pre.get(b, ()))
         return [p.name for p in self.c.blocks[b].outputs if p.name not in pre]
 
+    def _time_only(self, node) -> bool:
+        """The node's outputs depend on the time alone: a continuous block without states whose outputs
+        read none of its inputs (a reference, a source; the sampled ones keep their hits)."""
+        b = block_of(node)
+        if isinstance(node, tuple) or b in self.c.timing or self.forms[b].n_states:
+            return False
+        blk = self.c.blocks[b]
+        return not any(blk.output_dependencies(p) for p in self._ports(node))
+
     def _node_code(self, node, k: int, b: str | None = None) -> list[str]:
         """The C statements of one node: its outputs (or, ``node`` = DERIVATIVES, block ``b``'s derivatives)."""
         b = b if node in (DERIVATIVES, UPDATES) else block_of(node)
@@ -317,10 +326,13 @@ class FusedSource:
             runs_c += [f"void run{run.index}{_SIGNATURE}",
                        "{", "    const long k = -1, major = 0; (void)k; (void)major;", *body, "}", ""]
         runs_c += [f"void derivatives{_SIGNATURE}", "{", *derivs, "}", ""]
-        every = [line for comp, _ in self.components for line in code.get(comp[0], ())] + derivs
+        nodes = [comp[0] for comp, _ in self.components if comp[0] in code]
+        sources = [line for node in nodes if self._time_only(node) for line in code[node]]
+        every = [line for node in nodes if not self._time_only(node) for line in code[node]] + derivs
         template = files(__package__) / "templates" / "fused.c"
         support = c_support(name for form in self.forms.values() for name in _support(form.model))
         return render("fused.c", template.read_text(encoding="utf-8"), SUPPORT=support, NX=str(max(self.c.n_states, 1)),
                       NS=str(max(self.n_signals, 1)), NXD=str(max(self.n_dstates, 1)), RUNS="\n".join(runs_c),
+                      SOURCES="\n".join("    " + line for line in sources) if self.whole else "",
                       EVAL="\n".join(every) if self.whole else "    (void)t; (void)X; (void)P; (void)S; (void)DX;",
                       UPDATES="\n".join(updates))

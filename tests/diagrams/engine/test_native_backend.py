@@ -225,3 +225,35 @@ def test_uniform_noise_fuses_into_the_c_loop_with_numpys_draws(period, offset):
     ref = simulate(d, 0.5, 1e-3, backend="python")
     same(ref, simulate(compiled, 0.5, 1e-3))
     assert len(np.unique(ref["noise.y"])) > 0.5 / max(period, 0.01)  # a new draw every hit
+
+
+def tracking_diagram(radius=1.0):
+    from blocks.robots.tracking import TrackingLaw
+    from blocks.robots.trajectories import Circle
+    from blocks.robots.unicycle import Unicycle
+    d = Diagram("tracking")
+    d.add("ref", Circle(radius=radius, omega=1.0))
+    d.add("law", TrackingLaw(kx=2.0, ky=5.0, kth=2.0))
+    d.add("robot", Unicycle(q0=(0.5, -0.5, 0.0)))
+    d.connect("ref.q", "law.q_r")
+    d.connect("ref.U", "law.U_r")
+    d.connect("robot.q", "law.q")
+    d.connect("law.U", "robot.U")
+    return d
+
+
+def test_time_only_blocks_are_computed_once_per_distinct_time_to_the_same_bits():
+    """The reference depends on t alone: the C loop skips it where RK4 repeats a time (the second and
+    third stages, the last stage and the next point). Every run starts afresh: two runs of one library
+    with other radii, a run of several C calls (a progress callback) and a shortened last step give
+    the Python backend's bits."""
+    compiled = {r: compile_diagram(tracking_diagram(r), 1e-3, backend="c") for r in (1.0, 2.0)}
+    text = compiled[1.0].native.source.text
+    hoisted = text[text.index("if (t != *t_sources)"):text.index("*t_sources = t;")]
+    assert "ref: Circle" in hoisted and "law: TrackingLaw" not in hoisted and "robot" not in hoisted
+    for r in (2.0, 1.0, 2.0):
+        same(simulate(tracking_diagram(r), 1.5, 1e-3, backend="python"), simulate(compiled[r], 1.5, 1e-3))
+    seen = []
+    same(simulate(tracking_diagram(1.0), 1.2345, 1e-3, backend="python", progress=lambda t, t_end: seen.append(t)),
+         simulate(compiled[1.0], 1.2345, 1e-3, progress=lambda t, t_end: None))
+    assert len(seen) > 1

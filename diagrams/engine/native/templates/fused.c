@@ -18,7 +18,11 @@
  *   @NX@, @NS@, @NXD@  sizes of X, S and XD (at least 1 each, to keep the arrays legal C)
  *   @RUNS@  the run functions: void run<r>(double t, const double *restrict X, const double *restrict P,
  *           double *restrict S, double *restrict DX)
- *   @EVAL@  the statements of every node in order (the whole diagram), for the stepping loop; empty
+ *   @SOURCES@  the statements of the nodes whose outputs depend on t alone (no states, no inputs read,
+ *           not sampled: references, sources), hoisted out of @EVAL@: eval_all skips them when t is the
+ *           time they were last computed at in this run (RK4's second and third stages share t + h/2,
+ *           its last stage's t is the next point's), so S still holds their values for that t
+ *   @EVAL@  the statements of every other node in order (the whole diagram), for the stepping loop; empty
  *           when the diagram is not wholly fused (the loop is then not used)
  *   @UPDATES@  the sampled blocks' discrete updates, each at its hits
  * end of template notes */
@@ -35,11 +39,16 @@
 
 @RUNS@
 
-/* The whole diagram once: every signal into S and the derivatives into DX. */
+/* The whole diagram once: every signal into S and the derivatives into DX. *t_sources: the time the
+ * t-only nodes' outputs in S are for (NAN: none yet). */
 static void eval_all(double t, const double *restrict X, const double *restrict XD, const double *restrict P,
-                     double *restrict S, double *restrict DX, long k, int major)
+                     double *restrict S, double *restrict DX, long k, int major, double *restrict t_sources)
 {
     (void)XD; (void)k; (void)major;
+    if (t != *t_sources) {
+@SOURCES@
+        *t_sources = t;
+    }
 @EVAL@
 }
 
@@ -53,7 +62,8 @@ static void update_all(double t, long k, double *XD, const double *P, const doub
 void fused_eval(double t, const double *X, const double *XD, const double *P, double *S, double *DX, long k,
                 int major)
 {
-    eval_all(t, X, XD, P, S, DX, k, major);
+    double t_sources = NAN;
+    eval_all(t, X, XD, P, S, DX, k, major, &t_sources);
 }
 
 static int all_finite(const double *v)
@@ -66,7 +76,7 @@ static int all_finite(const double *v)
 
 /* One step of h from t (X updated in place): RK4 (stages at t + h/2 and t4) or Euler, k1 given. */
 static void step(double t, double h, double t4, int rk4, double *X, const double *XD, const double *P, double *S,
-                 const double *k1)
+                 const double *k1, double *t_sources)
 {
     double k2[NX] = {0.0}, k3[NX] = {0.0}, k4[NX] = {0.0}, xs[NX] = {0.0};
     int i;
@@ -76,11 +86,11 @@ static void step(double t, double h, double t4, int rk4, double *X, const double
     }
     const double hh = 0.5 * h, h6 = h / 6.0, ts = t + hh;
     for (i = 0; i < NX; ++i) xs[i] = X[i] + hh * k1[i];
-    eval_all(ts, xs, XD, P, S, k2, -1, 0);
+    eval_all(ts, xs, XD, P, S, k2, -1, 0, t_sources);
     for (i = 0; i < NX; ++i) xs[i] = X[i] + hh * k2[i];
-    eval_all(ts, xs, XD, P, S, k3, -1, 0);
+    eval_all(ts, xs, XD, P, S, k3, -1, 0, t_sources);
     for (i = 0; i < NX; ++i) xs[i] = X[i] + h * k3[i];
-    eval_all(t4, xs, XD, P, S, k4, -1, 0);
+    eval_all(t4, xs, XD, P, S, k4, -1, 0, t_sources);
     for (i = 0; i < NX; ++i) X[i] = X[i] + h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
 }
 
@@ -89,8 +99,12 @@ static void step(double t, double h, double t4, int rk4, double *X, const double
 static void log_row(long row, const double *S, long n_log, const long *log_off, const long *log_size,
                     double *const *log_dst)
 {
-    for (long j = 0; j < n_log; ++j)
-        memcpy(log_dst[j] + row * log_size[j], S + log_off[j], (size_t)log_size[j] * sizeof(double));
+    for (long j = 0; j < n_log; ++j) {  /* a loop, not memcpy: signals are a few values, a call costs more */
+        double *dst = log_dst[j] + row * log_size[j];
+        const double *src = S + log_off[j];
+        for (long i = 0; i < log_size[j]; ++i)
+            dst[i] = src[i];
+    }
 }
 
 /* Master steps k_from .. k_to - 1 of dt from t0 (the time of point k is t0 + k dt, never summed):
@@ -101,19 +115,19 @@ long fused_steps(double t0, double dt, long k_from, long k_to, long every, int r
                  const double *P, double *S, double *log_t, long row0, long n_log, const long *log_off,
                  const long *log_size, double *const *log_dst, long *fail)
 {
-    double k1[NX] = {0.0};
+    double k1[NX] = {0.0}, t_sources = NAN;
     long rows = 0, k;
     *fail = -1;
     for (k = k_from; k < k_to; ++k) {
         const double t = t0 + (double)k * dt;
-        eval_all(t, X, XD, P, S, k1, k, 1);
+        eval_all(t, X, XD, P, S, k1, k, 1, &t_sources);
         if (k % every == 0) {
             log_t[row0 + rows] = t;
             log_row(row0 + rows, S, n_log, log_off, log_size, log_dst);
             ++rows;
         }
         update_all(t, k, XD, P, S);
-        step(t, dt, t0 + (double)(k + 1) * dt, rk4, X, XD, P, S, k1);
+        step(t, dt, t0 + (double)(k + 1) * dt, rk4, X, XD, P, S, k1, &t_sources);
         if (!all_finite(X)) {
             *fail = k + 1;
             return rows;
@@ -133,9 +147,9 @@ void fused_log(long row, const double *S, long n_log, const long *log_off, const
  * discrete updates at k first; 0 if X stays finite. */
 int fused_step(double t, long k, double h, double t4, int rk4, double *X, double *XD, const double *P, double *S)
 {
-    double k1[NX] = {0.0};
-    eval_all(t, X, XD, P, S, k1, k, 1);
+    double k1[NX] = {0.0}, t_sources = NAN;
+    eval_all(t, X, XD, P, S, k1, k, 1, &t_sources);
     update_all(t, k, XD, P, S);
-    step(t, h, t4, rk4, X, XD, P, S, k1);
+    step(t, h, t4, rk4, X, XD, P, S, k1, &t_sources);
     return all_finite(X) ? 0 : 1;
 }
