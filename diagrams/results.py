@@ -3,11 +3,52 @@
 from __future__ import annotations
 
 import csv
+from itertools import chain
 from pathlib import Path
 
 import numpy as np
 
-__all__ = ["Result"]
+try:  # optional: formats floats (shortest round-trip digits, as repr) many times faster
+    import orjson
+except ImportError:
+    orjson = None
+
+__all__ = ["Result", "csv_rows"]
+
+_CRLF = "\r\n"  # the csv module's line terminator
+
+
+def _csv_rows_repr(table: np.ndarray) -> bytes:
+    """:func:`csv_rows` with ``float.__repr__`` only: one ``%`` per row, no csv module."""
+    row = ",".join(["%s"] * table.shape[1]) + _CRLF
+    return "".join(map(row.__mod__, zip(*[map(float.__repr__, table.ravel().tolist())] * table.shape[1]))).encode()
+
+
+def csv_rows(table) -> bytes:
+    """The text ``csv.writer(f).writerows(table.tolist())`` writes for a 2-D float64 array, as ASCII
+    bytes: each value as ``repr``, ``,`` between them, ``\\r\\n`` after each row.
+
+    With orjson its digits are the same (both the shortest that read back, the nearest of those)
+    and so is its layout, except where ``repr`` uses an exponent (``|x| < 1e-4``, ``|x| >= 1e16``)
+    or writes ``nan``/``inf``: those few values are written by ``repr`` in their place."""
+    table = np.asarray(table)
+    if table.ndim != 2 or table.dtype != np.float64:
+        raise ValueError(f"csv_rows needs a 2-D float64 array, got a {table.ndim}-D {table.dtype} one")
+    if table.shape[0] == 0 or table.shape[1] == 0:
+        return _CRLF.encode() * table.shape[0]  # csv writes an empty row as a bare line end
+    if orjson is None:
+        return _csv_rows_repr(table)
+    mag = np.abs(table)
+    own = ~(mag >= 1e-4) & (mag != 0.0) | (mag >= 1e16)  # nan: ~(nan >= 1e-4) holds
+    values = table[own].tolist()  # in C order, as orjson meets them
+    table = np.array(table, order="C")  # a copy, whose own values orjson writes as null (nan)
+    table[own] = np.nan
+    text = orjson.dumps(table, option=orjson.OPT_SERIALIZE_NUMPY)[2:-2].replace(b"],[", b"\r\n")
+    if values:
+        parts = text.split(b"null")
+        text = b"".join(chain.from_iterable(zip(parts, [v.encode() for v in map(float.__repr__, values)])))
+        text += parts[-1]
+    return text + b"\r\n"
 
 
 class Logged:
@@ -118,12 +159,15 @@ class Result:
     def to_csv(self, path) -> Path:
         """Write the result in FMPy's CSV layout (a ``time`` column, then one per scalar)."""
         path = Path(path)
-        table = np.column_stack([self.time] + [d for d in self.signals.values()]) if len(self.time) else []
+        table = np.column_stack([self.time] + [d for d in self.signals.values()]) if len(self.time) else None
         with path.open("w", newline="") as f:
             w = csv.writer(f)
             w.writerow(self.columns())
-            # Python floats: the csv module writes str(v), which is repr(v), the shortest text that reads back
-            w.writerows(table.tolist() if len(self.time) else [])
+            if table is not None and table.dtype == np.float64:
+                f.flush()  # the header, then the rows' bytes beneath the text layer
+                f.buffer.write(csv_rows(table))
+            elif table is not None:  # not all floats: the csv module's own text of each value
+                w.writerows(table.tolist())
         return path
 
     @classmethod
