@@ -20,10 +20,14 @@ def figure(rows: int = 1, cols: int = 1, size=(7.0, 4.0), **kw):
 
 
 def save(fig, path) -> Path:
+    """Lay ``fig`` out tightly, write it as a PNG at 110 dpi and close it."""
     import matplotlib.pyplot as plt
 
     path = Path(path)
     fig.tight_layout()
+    # tight_layout leaves a placeholder layout engine, for which savefig would lay the figure out
+    # (a whole draw without rendering) before drawing it; there is nothing left to lay out
+    fig.set_layout_engine(None)
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
