@@ -19,16 +19,64 @@ def figure(rows: int = 1, cols: int = 1, size=(7.0, 4.0), **kw):
     return plt.subplots(rows, cols, figsize=size, squeeze=False, **kw)
 
 
-def save(fig, path) -> Path:
-    """Lay ``fig`` out tightly, write it as a PNG at 110 dpi and close it."""
+_SUBPLOT_PARAMETERS = ("left", "bottom", "right", "top", "wspace", "hspace")
+
+
+def _inside(box, outer) -> bool:
+    return box.x0 >= outer.x0 and box.x1 <= outer.x1 and box.y0 >= outer.y0 and box.y1 <= outer.y1
+
+
+def _pin(legend, box) -> None:
+    """Fix ``legend`` where it is (``box``, its extent): a "best" place is not searched again
+    (matplotlib >= 3.8; before, the drawing searches it). A legend anchored at a point is kept
+    as it is: its place is not searched."""
+    anchor = legend.get_bbox_to_anchor()
+    if hasattr(legend, "set_loc") and anchor.width > 0 and anchor.height > 0:
+        legend.set_loc(((box.x0 - anchor.x0) / anchor.width, (box.y0 - anchor.y0) / anchor.height))
+
+
+def _legend_boxes(fig, dpi, legends) -> list:
+    """The figure at ``dpi``, each axes at the place its aspect gives it (as drawing does): the
+    extents of ``legends``."""
+    fig.set_dpi(dpi)
+    renderer = fig.canvas.get_renderer()
+    for ax in fig.axes:
+        locator = ax.get_axes_locator()
+        ax.apply_aspect(locator(ax, renderer) if locator else None)
+    return [leg.get_window_extent(renderer) for _, leg in legends]
+
+
+def save(fig, path, dpi: int = 110) -> Path:
+    """Lay ``fig`` out tightly, write it as a PNG and close it.
+
+    The axes' legends are left out of the layout where they lie inside their axes (a "best" place
+    does, if the legend fits), as they then do not change it; their place, searched once (at the
+    PNG's dpi, where the drawing would search it again), is kept for the drawing. The PNG is the
+    one ``tight_layout(); savefig(path, dpi=dpi)`` writes."""
     import matplotlib.pyplot as plt
 
     path = Path(path)
+    legends = [(ax, ax.get_legend()) for ax in fig.axes if ax.get_legend() is not None]
+    legends = [(ax, leg) for ax, leg in legends if leg.get_in_layout()]
+    for _, leg in legends:
+        leg.set_in_layout(False)
+    layout_dpi, start = fig.dpi, {k: getattr(fig.subplotpars, k) for k in _SUBPLOT_PARAMETERS}
     fig.tight_layout()
+    boxes = _legend_boxes(fig, dpi, legends)
+    if not all(_inside(box, ax.bbox) for (ax, _), box in zip(legends, boxes)):
+        for _, leg in legends:  # one sticks out: the layout makes room for them
+            leg.set_in_layout(True)
+        fig.set_dpi(layout_dpi)
+        fig.subplots_adjust(**start)  # the layout from where the first one started
+        fig.tight_layout()
+        boxes = _legend_boxes(fig, dpi, legends)
+    for (_, leg), box in zip(legends, boxes):
+        _pin(leg, box)
+        leg.set_in_layout(True)
     # tight_layout leaves a placeholder layout engine, for which savefig would lay the figure out
     # (a whole draw without rendering) before drawing it; there is nothing left to lay out
     fig.set_layout_engine(None)
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=dpi)
     plt.close(fig)
     return path
 
