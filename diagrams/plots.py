@@ -10,13 +10,14 @@ __all__ = ["figure", "plot_signals", "draw_robot", "save", "plot_loop"]
 
 
 def figure(rows: int = 1, cols: int = 1, size=(7.0, 4.0), **kw):
-    """A matplotlib figure on the non-interactive Agg backend."""
-    import matplotlib
+    """A matplotlib figure drawn by Agg and its ``(rows, cols)`` array of axes; ``kw`` as
+    ``Figure.subplots``' (``sharex``, ``gridspec_kw``...). Not known to pyplot (nothing to close)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-
-    return plt.subplots(rows, cols, figsize=size, squeeze=False, **kw)
+    fig = Figure(figsize=size)
+    FigureCanvasAgg(fig)
+    return fig, fig.subplots(rows, cols, squeeze=False, **kw)
 
 
 _SUBPLOT_PARAMETERS = ("left", "bottom", "right", "top", "wspace", "hspace")
@@ -53,8 +54,6 @@ def save(fig, path, dpi: int = 110) -> Path:
     does, if the legend fits), as they then do not change it; their place, searched once (at the
     PNG's dpi, where the drawing would search it again), is kept for the drawing. The PNG is the
     one ``tight_layout(); savefig(path, dpi=dpi)`` writes."""
-    import matplotlib.pyplot as plt
-
     path = Path(path)
     legends = [(ax, ax.get_legend()) for ax in fig.axes if ax.get_legend() is not None]
     legends = [(ax, leg) for ax, leg in legends if leg.get_in_layout()]
@@ -77,7 +76,10 @@ def save(fig, path, dpi: int = 110) -> Path:
     # (a whole draw without rendering) before drawing it; there is nothing left to lay out
     fig.set_layout_engine(None)
     fig.savefig(path, dpi=dpi)
-    plt.close(fig)
+    if fig.canvas.manager is not None:  # a pyplot figure: pyplot lets it go
+        import matplotlib.pyplot as plt
+
+        plt.close(fig)
     return path
 
 
