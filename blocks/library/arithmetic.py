@@ -54,6 +54,11 @@ class Offset(Block):
     def compute_outputs(self, t, x, u):
         return ([v + b for v, b in zip(u[0], self.b)],)
 
+    def as_symbolic(self):
+        from ..symbolic.library import offset
+
+        return offset(self.b)
+
 
 class Sum(Block):
     """``y = s1 u1 + s2 u2 + ...`` with signs given as a string such as ``"+-"``."""
@@ -100,6 +105,11 @@ class Product(Block):
             acc = [a * v for a, v in zip(acc, ui)] if op == "*" else [a / v for a, v in zip(acc, ui)]
         return (acc,)
 
+    def as_symbolic(self):
+        from ..symbolic.library import product
+
+        return product(self.ops, self.outputs[0].size)
+
 
 class Saturation(Block):
     """``y = min(max(u, lower), upper)`` element-wise."""
@@ -115,3 +125,8 @@ class Saturation(Block):
 
     def compute_outputs(self, t, x, u):
         return ([min(max(v, a), b) for v, a, b in zip(u[0], self.lower, self.upper)],)
+
+    def as_symbolic(self):
+        from ..symbolic.library import saturation
+
+        return saturation(self.lower, self.upper)

@@ -31,8 +31,9 @@ class _Elementwise(Block):
     def as_symbolic(self):
         from ..symbolic.library import elementwise
 
-        kind = type(self).__name__  # Quantizer has no equations yet: None
-        values = {"lower": self.lower, "upper": self.upper} if kind == "DeadZone" else {}
+        kind = type(self).__name__
+        values = ({"lower": self.lower, "upper": self.upper} if kind == "DeadZone" else
+                  {"interval": self.interval} if kind == "Quantizer" else {})
         return elementwise(kind, self.output_port("y").size, **values)
 
 

@@ -30,6 +30,11 @@ class Integrator(Block):
     def derivatives(self, t, x, u):
         return u[0]
 
+    def as_symbolic(self):
+        from ..symbolic.dynamic import integrator
+
+        return integrator(list(self.x0))
+
 
 class ZeroOrderHold(Block):
     """Samples ``u`` every ``sample_time`` seconds and holds it: ``y(t) = u(t_k)``."""
@@ -44,6 +49,11 @@ class ZeroOrderHold(Block):
 
     def compute_outputs(self, t, x, u):
         return (u[0],)
+
+    def as_symbolic(self):
+        from ..symbolic.dynamic import zero_order_hold
+
+        return zero_order_hold(self.outputs[0].size, self.sample_time, self.offset)
 
 
 class Delay(Block):
@@ -68,3 +78,8 @@ class Delay(Block):
 
     def update(self, t, xd, u):
         return [*xd[self.size:], *u[0]]
+
+    def as_symbolic(self):
+        from ..symbolic.dynamic import delay
+
+        return delay(self.n, self.size, self.sample_time, list(self.x0))

@@ -106,3 +106,10 @@ class WhiteNoise(Block):
 
     def compute_outputs(self, t, x, u):
         return (self.value(max(0, round((t - self.offset) / self.sample_time))),)
+
+    def as_symbolic(self):
+        """Its equations (:func:`blocks.symbolic.library.white_noise`: the same draws and Box-Muller
+        arithmetic, log1p in C too); this block stays the fast path in Python."""
+        from ..symbolic.library import white_noise
+
+        return white_noise(self.size, self.sample_time, self.offset, self.outputs[0].unit, self.power, self.seed)

@@ -131,3 +131,9 @@ class PID(Block):
         if not self.kd:
             return [i_next]
         return [i_next, xd[1] + ts * (wd - w) / self.tf]
+
+    def as_symbolic(self):
+        """Its equations (:func:`blocks.symbolic.dynamic.pid`: the law in the same order of operations)."""
+        from ..symbolic.dynamic import pid
+
+        return pid(self)

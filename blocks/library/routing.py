@@ -30,6 +30,11 @@ class Mux(Block):
             out.extend(ui)
         return (out,)
 
+    def as_symbolic(self):
+        from ..symbolic.library import mux
+
+        return mux([p.size for p in self.inputs])
+
 
 class Demux(Block):
     """Splits ``u`` into outputs ``y1, y2, ...`` of the given sizes."""
@@ -46,3 +51,8 @@ class Demux(Block):
     def compute_outputs(self, t, x, u):
         v = u[0]
         return tuple(v[a:b] for a, b in self.cuts)
+
+    def as_symbolic(self):
+        from ..symbolic.library import demux
+
+        return demux([p.size for p in self.outputs])

@@ -42,6 +42,11 @@ class Step(Block):
     def compute_outputs(self, t, x, u):
         return (self.after if t >= self.t_step else self.before,)
 
+    def as_symbolic(self):
+        from ..symbolic.sources import step
+
+        return step(len(self.after), self.outputs[0].unit, self.t_step, self.before, self.after)
+
 
 class Sine(Block):
     """``y = bias + amplitude * sin(omega * t + phase)``, omega in rad/s."""
@@ -54,6 +59,11 @@ class Sine(Block):
     def compute_outputs(self, t, x, u):
         return ([self.b + self.a * math.sin(self.w * t + self.p)],)
 
+    def as_symbolic(self):
+        from ..symbolic.sources import sine
+
+        return sine(self.outputs[0].unit, self.a, self.w, self.p, self.b)
+
 
 class Clock(Block):
     """``y = t`` in seconds."""
@@ -62,6 +72,11 @@ class Clock(Block):
 
     def compute_outputs(self, t, x, u):
         return ([t],)
+
+    def as_symbolic(self):
+        from ..symbolic.sources import clock
+
+        return clock()
 
 
 class FromArray(Block):
@@ -128,6 +143,11 @@ class Ramp(Block):
     def compute_outputs(self, t, x, u):
         return ([self.law(t)],)
 
+    def as_symbolic(self):
+        from ..symbolic.sources import ramp
+
+        return ramp(self.outputs[0].unit, self.slope, self.t_start, self.initial)
+
 
 class Pulse(Block):
     """A pulse train: ``y = bias + amplitude`` for the first ``duty`` fraction of every ``period`` from
@@ -156,6 +176,11 @@ class Pulse(Block):
     def compute_outputs(self, t, x, u):
         return ([self.law(t)],)
 
+    def as_symbolic(self):
+        from ..symbolic.sources import pulse
+
+        return pulse(self.outputs[0].unit, self.amplitude, self.period, self.duty, self.delay, self.bias)
+
 
 class Chirp(Block):
     """A linear frequency sweep (Simulink's Chirp Signal): ``y = amplitude sin(2 pi (f0 t + k t^2 / 2))``,
@@ -177,3 +202,8 @@ class Chirp(Block):
 
     def compute_outputs(self, t, x, u):
         return ([self.law(t)],)
+
+    def as_symbolic(self):
+        from ..symbolic.sources import chirp
+
+        return chirp(self.outputs[0].unit, self.amplitude, self.f0, self.f1, self.t1)

@@ -12,10 +12,12 @@ from __future__ import annotations
 from functools import cache
 
 import sympy as sp
+from sympy.codegen.cfunctions import log1p
 
 from ..units import element_units
 from .block import SymbolicBlock
-from .plant import Input, Output, State, SymbolicParameter, SymbolicPlant
+from .exact import grouped, quotient, root
+from .plant import Constraint, Input, Output, State, SymbolicParameter, SymbolicPlant
 from .random import pcg64_uniform
 
 __all__ = ["constant", "gain", "signed_sum", "elementwise", "switch", "minmax", "rate_limiter", "uniform_noise"]
@@ -57,27 +59,109 @@ def signed_sum(signs, n: int) -> SymbolicBlock:
     return SymbolicBlock(_sum_model(tuple(signs), n))
 
 
-#: The element-wise blocks of ``blocks.library.discontinuities``: their parameters and sympy law.
+def _quantized(u, q):
+    """``q copysign(floor(|u / q| + 1/2), u / q)`` (a product by sign(u / q), which is +-1 or 0: exact)."""
+    v = quotient(u, q)
+    return q * sp.floor(sp.Abs(v) + sp.Rational(1, 2)) * sp.sign(v)
+
+
+#: The element-wise blocks of ``blocks.library.discontinuities``: their parameters (name, default, min,
+#: whether it must be > min) and sympy law.
 _ELEMENTWISE = {
-    "DeadZone": (("lower", "upper"), lambda u, lower, upper: sp.Piecewise(
+    "DeadZone": ((("lower", 0.0, -sp.oo, False), ("upper", 0.0, -sp.oo, False)), lambda u, lower, upper: sp.Piecewise(
         (u - upper, u > upper), (u - lower, u < lower), (sp.S.Zero, True))),
     "Abs": ((), sp.Abs),
     "Sign": ((), sp.sign),
+    "Quantizer": ((("interval", 0.5, 0.0, True),), _quantized),
 }
 
 
 @cache
 def _elementwise_model(kind: str, n: int) -> SymbolicPlant:
-    names, law = _ELEMENTWISE[kind]
-    u, p = sp.symbols(f"u0:{n}"), [sp.Symbol(name) for name in names]
+    spec, law = _ELEMENTWISE[kind]
+    u, p = sp.symbols(f"u0:{n}"), [sp.Symbol(name) for name, *_ in spec]
     return SymbolicPlant(kind, f"element-wise {kind}", inputs=[Input("u", list(u))],
-                         parameters=[SymbolicParameter(s, 0.0) for s in p],
+                         parameters=[SymbolicParameter(s, default, None, low) for s, (_, default, low, _) in zip(p, spec)],
+                         constraints=[Constraint(s > low, f"{s} must be > {low}")
+                                      for s, (_, _, low, strict) in zip(p, spec) if strict],
                          outputs=[Output("y", [law(ui, *p) for ui in u])])
 
 
 def elementwise(kind: str, n: int, **values) -> SymbolicBlock | None:
-    """DeadZone (``lower``, ``upper``), Abs or Sign on ``n`` elements, as equations (None for another kind)."""
+    """DeadZone (``lower``, ``upper``), Abs, Sign or Quantizer (``interval``) on ``n`` elements, as
+    equations (None for another kind)."""
     return SymbolicBlock(_elementwise_model(kind, n), **values) if kind in _ELEMENTWISE else None
+
+
+@cache
+def _saturation_model(n: int) -> SymbolicPlant:
+    u, lower, upper = sp.symbols(f"u0:{n}"), sp.symbols(f"lower0:{n}"), sp.symbols(f"upper0:{n}")
+    params = [SymbolicParameter(s, default, description=f"{name}[{i + 1}]")
+              for name, symbols, default in (("lower", lower, -1.0), ("upper", upper, 1.0))
+              for i, s in enumerate(symbols)]
+    return SymbolicPlant("Saturation", "y = min(max(u, lower), upper)", inputs=[Input("u", list(u))],
+                         parameters=params, constraints=[Constraint(a <= b, f"{a} must not exceed {b}")
+                                                         for a, b in zip(lower, upper)],
+                         outputs=[Output("y", [sp.Min(sp.Max(ui, a), b) for ui, a, b in zip(u, lower, upper)])])
+
+
+def saturation(lower, upper) -> SymbolicBlock:
+    values = {f"lower{i}": v for i, v in enumerate(lower)} | {f"upper{i}": v for i, v in enumerate(upper)}
+    return SymbolicBlock(_saturation_model(len(lower)), **values)
+
+
+@cache
+def _offset_model(n: int) -> SymbolicPlant:
+    u, b = sp.symbols(f"u0:{n}"), sp.symbols(f"b0:{n}")
+    return SymbolicPlant("Offset", "y = u + b", inputs=[Input("u", list(u), description="signal")],
+                         parameters=[SymbolicParameter(s, 0.0, description=f"b[{i + 1}]") for i, s in enumerate(b)],
+                         outputs=[Output("y", [ui + bi for ui, bi in zip(u, b)], description="u + b")])
+
+
+def offset(b) -> SymbolicBlock:
+    return SymbolicBlock(_offset_model(len(b)), **{f"b{i}": v for i, v in enumerate(b)})
+
+
+@cache
+def _product_model(ops: str, n: int) -> SymbolicPlant:
+    """The inputs multiplied or divided in turn from 1, as the Python block (grouped: its rounding)."""
+    us = [sp.symbols(f"u{j + 1}_0:{n}") for j in range(len(ops))]
+    y = []
+    for i in range(n):
+        acc = us[0][i] if ops[0] == "*" else quotient(1, us[0][i])
+        for op, u in zip(ops[1:], us[1:]):
+            acc = grouped(acc * u[i]) if op == "*" else quotient(acc, u[i])
+        y.append(acc)
+    return SymbolicPlant("Product", f"y = element-wise product {ops} of the inputs", outputs=[Output("y", y)],
+                         inputs=[Input(f"u{j + 1}", list(u)) for j, u in enumerate(us)])
+
+
+def product(ops: str, n: int) -> SymbolicBlock:
+    return SymbolicBlock(_product_model(ops, n))
+
+
+@cache
+def _mux_model(sizes: tuple) -> SymbolicPlant:
+    us = [sp.symbols(f"u{j + 1}_0:{s}") for j, s in enumerate(sizes)]
+    return SymbolicPlant("Mux", "y = [u1, u2, ...]", inputs=[Input(f"u{j + 1}", list(u)) for j, u in enumerate(us)],
+                         outputs=[Output("y", [ui for u in us for ui in u])])
+
+
+def mux(sizes) -> SymbolicBlock:
+    return SymbolicBlock(_mux_model(tuple(sizes)))
+
+
+@cache
+def _demux_model(sizes: tuple) -> SymbolicPlant:
+    u, outputs, a = sp.symbols(f"u0:{sum(sizes)}"), [], 0
+    for j, s in enumerate(sizes):
+        outputs.append(Output(f"y{j + 1}", list(u[a:a + s])))
+        a += s
+    return SymbolicPlant("Demux", "[y1, y2, ...] = u", inputs=[Input("u", list(u))], outputs=outputs)
+
+
+def demux(sizes) -> SymbolicBlock:
+    return SymbolicBlock(_demux_model(tuple(sizes)))
 
 
 @cache
@@ -149,3 +233,27 @@ def _uniform_noise_model(n: int, sample_time: float, offset: float, unit) -> Sym
 def uniform_noise(n: int, sample_time: float, offset: float, unit, low, high, seed: int) -> SymbolicBlock:
     values = {f"low{i}": v for i, v in enumerate(low)} | {f"high{i}": v for i, v in enumerate(high)}
     return SymbolicBlock(_uniform_noise_model(n, float(sample_time), float(offset), unit), seed=float(seed), **values)
+
+
+@cache
+def _white_noise_model(n: int, sample_time: float, offset: float, unit) -> SymbolicPlant:
+    """y_i = sqrt(power / Ts) sqrt(-2 log1p(-r_i)) cos(2 pi s_i) (Box-Muller, in the Python block's order) at
+    hit k = round((t - offset) / Ts) (0 before), r_i and s_i the (2 k n + i)-th and (2 k n + n + i)-th draws of
+    numpy's PCG64 stream seeded with ``seed``: a sampled model without states. ``Ts`` is a parameter held at
+    the sample time (power / Ts is then the division the Python block does, not a product by 1 / Ts)."""
+    t, seed, power, ts = sp.symbols("t seed power Ts")
+    k = sp.Max(0, sp.floor((t - offset) / sample_time + sp.Rational(1, 2)))
+    params = [SymbolicParameter(seed, 0.0, None, 0.0, 2.0 ** 53, "seed of numpy's PCG64 stream (an integer)"),
+              SymbolicParameter(power, 0.1, None, 0.0, description="noise power: the power spectral density's height"),
+              SymbolicParameter(ts, sample_time, "s", sample_time, sample_time, "sample time (the model's; fixed)")]
+    scale = root(quotient(power, ts))
+    y = [grouped(scale * root(-2.0 * log1p(-pcg64_uniform(seed, 2 * k * n + i))))
+         * sp.cos(grouped(2 * sp.pi) * pcg64_uniform(seed, 2 * k * n + n + i)) for i in range(n)]
+    return SymbolicPlant("WhiteNoise", "y = sqrt(power / Ts) sqrt(-2 ln(1 - r)) cos(2 pi s), r, s the PCG64 draws of hit k",
+                         outputs=[Output("y", y, unit=element_units(unit, n), description="band-limited white noise")],
+                         parameters=params, time=t, sample_time=sample_time, offset=offset)
+
+
+def white_noise(n: int, sample_time: float, offset: float, unit, power: float, seed: int) -> SymbolicBlock:
+    return SymbolicBlock(_white_noise_model(n, float(sample_time), float(offset), unit), seed=float(seed), power=power,
+                         Ts=float(sample_time))
