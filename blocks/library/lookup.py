@@ -77,6 +77,12 @@ class Lookup1D(Block):
     def compute_outputs(self, t, x, u):
         return (self.law(u[0][0]),)
 
+    def as_symbolic(self):
+        from ..symbolic.lookup import lookup1d
+
+        return lookup1d(self.breakpoints, self.table, self.method, self.extrapolation, self.inputs[0].unit,
+                        self.outputs[0].unit)
+
 
 class Lookup2D(Block):
     """``y = table(u1, u2)``: ``table[i][j]`` at ``(row_breakpoints[i], col_breakpoints[j])``, bilinear
@@ -107,3 +113,8 @@ class Lookup2D(Block):
 
     def compute_outputs(self, t, x, u):
         return ([self.law(u[0][0], u[1][0])],)
+
+    def as_symbolic(self):
+        from ..symbolic.lookup import lookup2d
+
+        return lookup2d(self.rows, self.cols, self.table, self.method, self.extrapolation, self.outputs[0].unit)

@@ -123,6 +123,12 @@ class FromArray(Block):
         w = (t - tt[i]) / (tt[i + 1] - tt[i])
         return ([p + w * (q - p) for p, q in zip(a, b)],)
 
+    def as_symbolic(self):
+        """Its equations (None where two times are equal)."""
+        from ..symbolic.lookup import from_array
+
+        return from_array(self.time, self.rows, self.linear, self.outputs[0].unit, self.sample_time, self.offset)
+
 
 class Ramp(Block):
     """``y = initial`` before ``t_start``, ``initial + slope (t - t_start)`` from then on.

@@ -1,11 +1,15 @@
 """Every Python block with equations (``as_symbolic()``) against those equations: same ports, same
-outputs and derivatives at random states and inputs."""
+outputs and derivatives at random states and inputs (to the bit where the arithmetic is the same:
+every block of the library but StateSpace, whose matrix products numpy sums in its own order)."""
 
+import control
 import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from blocks import Abs, Constant, DeadZone, Gain, MinMax, RateLimiter, Sign, Sum, Switch, UniformNoise
+from blocks import (PID, Abs, Chirp, Clock, Constant, DeadZone, Delay, Demux, FromArray, Gain, Integrator, Lookup1D,
+                    Lookup2D, MinMax, Mux, Offset, Product, Pulse, Quantizer, Ramp, RateLimiter, Saturation, Sign, Sine,
+                    StateSpace, Step, Sum, Switch, TransferFunction, UniformNoise, WhiteNoise, ZeroOrderHold)
 from blocks.robots.tracking import TrackingLaw
 from blocks.robots.unicycle import Unicycle
 from blocks.testing import check_block
@@ -29,7 +33,56 @@ CASES = {
     "RateLimiter discrete": lambda: RateLimiter(2.0, -0.5, sample_time=0.01, y0=0.3, size=2),
     "UniformNoise": lambda: UniformNoise([-0.5, 0.0, 1.0], [1.0, 2.0, 1.0], size=3, seed=2**40 + 3,
                                          sample_time=0.01, offset=0.005, unit="m"),
+    "Clock": Clock,
+    "Sine": lambda: Sine(1.5, 3.0, 0.4, -0.2, unit="m"),
+    "Step": lambda: Step(2.5, [0.0, -1.0], [1.0, 3.0], size=2, unit="V"),
+    "Ramp": lambda: Ramp(0.7, 1.5, -0.3, unit="m"),
+    "Pulse": lambda: Pulse(2.0, 0.3, 0.25, 0.1, -0.5, unit="V"),
+    "Chirp": lambda: Chirp(1.2, 0.1, 2.0, 30.0, unit="m"),
+    "WhiteNoise": lambda: WhiteNoise(0.3, 0.01, seed=2**40 + 1, size=3, offset=0.002, unit="m"),
+    "Offset": lambda: Offset([0.3, -1.7], size=2),
+    "Product **/": lambda: Product("**/", size=2),
+    "Product /*/*": lambda: Product("/*/*", size=1),
+    "Saturation": lambda: Saturation([-1.0, 0.0], [2.0, 0.5], size=2),
+    "Quantizer": lambda: Quantizer(0.3, size=3),
+    "Mux": lambda: Mux([1, 2, 1]),
+    "Demux": lambda: Demux([2, 1]),
+    "Integrator": lambda: Integrator([0.1, -0.4]),
+    "ZeroOrderHold": lambda: ZeroOrderHold(0.02, size=2, offset=0.005),
+    "Delay": lambda: Delay(0.01, n=3, x0=[1.0, 2.0], size=2),
+    "StateSpace": lambda: StateSpace(control.ss([[-1, 2], [0.5, -3]], [[1, 0], [0.3, 2]], [[1, 0.5]], [[0, 0.1]]),
+                                     x0=[0.2, -0.1], input_unit="N", output_unit="m"),
+    "StateSpace discrete": lambda: StateSpace(control.ss([[0.9, 0.1], [0, 0.8]], [[1], [0.3]], [[1, 0.5], [2, 1]],
+                                                         [[0], [0]], 0.1)),
+    "TransferFunction": lambda: TransferFunction(control.tf([2.0], [0.5, 1.0])),
+    "PID": lambda: PID(2.0, 1.5, 0.3, 0.05, b=0.8, c=0.5, input_unit="m", output_unit="N"),
+    "PID clamping": lambda: PID(2.0, 1.5, 0.3, u_min=-8.0, u_max=9.0, anti_windup="clamping").reset(0.5, 1.0, 0.2),
+    "PID back-calculation": lambda: PID(2.0, 1.5, 0.3, u_min=-8.0, u_max=9.0, anti_windup="back-calculation", kb=2.0),
+    "PID integral": lambda: PID(0.0, 1.5, u_max=5.0, anti_windup="clamping"),
+    "PID discrete backward": lambda: PID(0.0, 1.5, sample_time=0.1, method="backward", u_min=-3.0),
+    "PID discrete tustin": lambda: PID(1.2, 1.5, 0.4, sample_time=0.1, method="tustin", u_min=-9.0, u_max=9.0,
+                                       anti_windup="clamping"),
+    "PID discrete forward": lambda: PID(1.2, 1.5, 0.4, sample_time=0.03, u_min=-9.0, u_max=9.0,
+                                        anti_windup="back-calculation"),
+    "Lookup1D": lambda: Lookup1D([-2.0, 0.5, 1.0, 4.0], [[0, 1], [2, -1], [3, 0.5], [-1, 0.7]], input_unit="m", unit="V"),
+    "Lookup1D linear": lambda: Lookup1D([-2.0, 0.5, 1.0, 4.0], [0, 2, 3, -1], extrapolation="linear"),
+    "Lookup1D nearest": lambda: Lookup1D([-2.0, 0.5, 1.0, 4.0], [0, 2, 3, -1], "nearest"),
+    "Lookup1D hold": lambda: Lookup1D([-2.0, 0.5, 1.0, 4.0], [0, 2, 3, -1], "hold"),
+    "Lookup2D": lambda: Lookup2D([-2.0, 0.5, 1.0, 4.0], [0.0, 1.0, 3.0],
+                                 [[0, 1, 2], [2, -1, 3], [3, 0.5, 1], [-1, 0.7, 0.2]], unit="V"),
+    "Lookup2D hold": lambda: Lookup2D([-0.5, 0.5], [-0.5, 0.0, 0.5], [[0, 1, 2], [2, -1, 3]], "hold"),
+    "Lookup2D extrapolated": lambda: Lookup2D([-1.0, 1.0], [0.0, 1.0, 3.0], [[0, 1, 2], [2, -1, 3]],
+                                              extrapolation="linear"),
+    "FromArray": lambda: FromArray([1.0, 2.5, 3.0, 7.0], [[0, 1], [2, -1], [3, 0.5], [-1, 0.7]], unit="m"),
+    "FromArray hold sampled": lambda: FromArray([1.0, 2.5, 3.0, 7.0], [0, 2, 3, -1], "hold", sample_time=0.1),
 }
+#: The forms whose numbers may differ from the block's by rounding (sympy sums in another order).
+REORDERED = {"Unicycle", "TrackingLaw", "RateLimiter continuous", "RateLimiter discrete", "StateSpace",
+             "StateSpace discrete"}
+#: Where a form's law switches, in its block's terms: instants or input values drawn as often as not.
+SWITCHES = {Step: lambda b: [b.t_step], Pulse: lambda b: [b.delay + k * b.period + f * b.duty * b.period
+                                                          for k in (0, 3, 7) for f in (0, 1)],
+            FromArray: lambda b: b.time, Lookup1D: lambda b: b.breakpoints}
 
 
 def ports(blk):
@@ -47,6 +100,36 @@ def test_same_ports_and_a_clean_check(name):
     # a "!= 0" switch passes u3 only where the control is exactly 0, which random probes never hit
     check_block(form, inputs={"u2": lambda rng: rng.choice([0.0, 1.0], size=form.inputs[1].size)}
                 if name == "Switch !=0" else None)
+    if blk.sample_time is not None:
+        assert (form.sample_time, form.offset) == (blk.sample_time, blk.offset)
+
+
+def _draw_point(blk, data):
+    """(t, x, u) for ``blk``: floats in [-10, 10] (no zero divisors), times in [0, 100]; where the law
+    switches (SWITCHES, a quantizer's half steps, a lookup's breakpoints) often at the switch itself."""
+    floats = st.floats(-10, 10, allow_nan=False)
+    u = {p.name: data.draw(st.lists(floats, min_size=p.size, max_size=p.size)) for p in blk.inputs}
+    n = blk.n_states or blk.n_dstates
+    x = data.draw(st.lists(floats, min_size=n, max_size=n)) if n else None
+    t = data.draw(st.floats(0, 100))
+    if isinstance(blk, (UniformNoise, WhiteNoise)):  # near a hit k: the two round (t - offset) / Ts in their own arithmetic
+        t = blk.offset + (data.draw(st.integers(0, 10**6)) + data.draw(st.floats(-0.4, 0.4))) * blk.sample_time
+    if isinstance(blk, Switch) and data.draw(st.booleans()):  # the control exactly at the threshold
+        u["u2"][0] = blk.threshold
+    if isinstance(blk, Product):
+        u = {k: [v if abs(v) > 1e-3 else 1.0 for v in vs] for k, vs in u.items()}
+    switches = next((f(blk) for cls, f in SWITCHES.items() if isinstance(blk, cls)), None)
+    if switches is not None and data.draw(st.booleans()):
+        at = data.draw(st.sampled_from(switches))
+        if blk.inputs:
+            u["u"][0] = at
+        else:
+            t = at
+    if isinstance(blk, Quantizer) and data.draw(st.booleans()):  # a half step: rounded away from zero
+        u["u"] = [blk.interval * (data.draw(st.integers(-30, 30)) + 0.5) for _ in u["u"]]
+    if isinstance(blk, Lookup2D) and data.draw(st.booleans()):
+        u["u1"][0], u["u2"][0] = data.draw(st.sampled_from(blk.rows)), data.draw(st.sampled_from(blk.cols))
+    return t, x, u
 
 
 @pytest.mark.parametrize("name", CASES)
@@ -55,24 +138,15 @@ def test_same_ports_and_a_clean_check(name):
 def test_same_values_at_random_points(name, data):
     blk = CASES[name]()
     form = blk.as_symbolic()
-    floats = st.floats(-10, 10, allow_nan=False)
-    u = {p.name: data.draw(st.lists(floats, min_size=p.size, max_size=p.size)) for p in blk.inputs}
-    n = blk.n_states or blk.n_dstates
-    x = data.draw(st.lists(floats, min_size=n, max_size=n)) if n else None
-    t = data.draw(st.floats(0, 100))
-    if isinstance(blk, UniformNoise):  # near a hit k: the two round (t - offset) / Ts in their own arithmetic
-        t = blk.offset + (data.draw(st.integers(0, 10**6)) + data.draw(st.floats(-0.4, 0.4))) * blk.sample_time
-    if isinstance(blk, Switch) and data.draw(st.booleans()):  # the control exactly at the threshold
-        u["u2"][0] = blk.threshold
-    got = form.evaluate(t, x, **u)
-    want = {blk.outputs[0].name: x} if blk.outputs_are_states else blk.evaluate(t, x, **u)
-    for port in want:
-        assert np.allclose(got[port], want[port], rtol=1e-13, atol=1e-13), port
-    if isinstance(blk, UniformNoise):
-        assert np.array_equal(got["y"], want["y"])  # the same draws, to the bit
-        assert (form.sample_time, form.offset, form.n_dstates) == (blk.sample_time, blk.offset, 0)
+    t, x, u = _draw_point(blk, data)
+    pairs = [(form.evaluate(t, x, **u)[port], want) for port, want in
+             ({blk.outputs[0].name: x} if blk.outputs_are_states else blk.evaluate(t, x, **u)).items()]
     if blk.n_states:
-        assert np.allclose(form.eval_derivatives(t, x, **u), blk.eval_derivatives(t, x, **u), rtol=1e-13, atol=1e-13)
+        pairs.append((form.eval_derivatives(t, x, **u), blk.eval_derivatives(t, x, **u)))
     if blk.n_dstates:
-        assert np.allclose(form.eval_update(t, x, **u), blk.eval_update(t, x, **u), rtol=1e-13, atol=1e-13)
-        assert (form.sample_time, form.offset) == (blk.sample_time, blk.offset)
+        pairs.append((form.eval_update(t, x, **u), blk.eval_update(t, x, **u)))
+    for got, want in pairs:
+        if name in REORDERED:
+            assert np.allclose(got, want, rtol=1e-13, atol=1e-13)
+        else:  # the same operations in the same order (UniformNoise, WhiteNoise: the same draws)
+            assert np.array_equal(got, want)
