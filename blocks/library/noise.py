@@ -57,9 +57,9 @@ class UniformNoise(Block):
         return (self.value(max(0, round((t - self.offset) / self.sample_time))),)
 
     def as_symbolic(self):
-        """Its equations (:func:`blocks.symbolic.library.uniform_noise`: the same draws by index), so the
+        """Its equations (:func:`blocks.symbolic.noise.uniform_noise`: the same draws by index), so the
         master fuses it into C and it leaves as an FMU; this block stays the fast path in Python."""
-        from ..symbolic.library import uniform_noise
+        from ..symbolic.noise import uniform_noise
 
         return uniform_noise(self.size, self.sample_time, self.offset, self.outputs[0].unit,
                              self.low.tolist(), self.high.tolist(), self.seed)
@@ -108,8 +108,8 @@ class WhiteNoise(Block):
         return (self.value(max(0, round((t - self.offset) / self.sample_time))),)
 
     def as_symbolic(self):
-        """Its equations (:func:`blocks.symbolic.library.white_noise`: the same draws and Box-Muller
+        """Its equations (:func:`blocks.symbolic.noise.white_noise`: the same draws and Box-Muller
         arithmetic, log1p in C too); this block stays the fast path in Python."""
-        from ..symbolic.library import white_noise
+        from ..symbolic.noise import white_noise
 
         return white_noise(self.size, self.sample_time, self.offset, self.outputs[0].unit, self.power, self.seed)

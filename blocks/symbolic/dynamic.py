@@ -47,7 +47,8 @@ def zero_order_hold(n: int, sample_time: float, offset: float) -> SymbolicBlock:
 @cache
 def _delay_model(n: int, size: int, sample_time: float) -> SymbolicPlant:
     x, u = sp.symbols(f"x0:{n * size}"), sp.symbols(f"u0:{size}")
-    return SymbolicPlant("Delay", f"y_k = u_(k-{n})", inputs=[Input("u", list(u))], outputs=[Output("y", list(x[:size]))],
+    return SymbolicPlant("Delay", f"y_k = u_(k-{n})", inputs=[Input("u", list(u))],
+                         outputs=[Output("y", list(x[:size]))],
                          discrete_states=[State(s) for s in x], updates=[*x[size:], *u], sample_time=sample_time)
 
 
@@ -107,13 +108,14 @@ def _pid_model(method: str | None, sample_time: float | None, derivative: bool, 
     g = dict(zip([s[0] for s in _PID_GAINS], sp.symbols([s[0] for s in _PID_GAINS])))
     kp, ki, kd, tf, b, c, kb = g.values()
     u_min, u_max, ts = sp.symbols("u_min u_max Ts")
-    params = [SymbolicParameter(g[name], default, unit, low, description=text) for name, default, unit, low, text in _PID_GAINS
-              if name not in ("kd", "tf") or derivative]
+    params = [SymbolicParameter(g[name], default, unit, low, description=text)
+              for name, default, unit, low, text in _PID_GAINS]
     params += [SymbolicParameter(s, 0.0, output_unit, description=text) for s, text, there in
                ((u_min, "lower limit of the command", lower), (u_max, "upper limit of the command", upper)) if there]
     direct = {None: 0, "forward": 0, "backward": 1, "tustin": sp.Rational(1, 2)}[method]
     if sample_time is not None:
-        params.append(SymbolicParameter(ts, sample_time, "s", sample_time, sample_time, "sample time (the model's; fixed)"))
+        params.append(SymbolicParameter(ts, sample_time, "s", sample_time, sample_time,
+                                        "sample time (the model's; fixed)"))
     h = grouped(direct * ts) if direct else 0  # the discrete integrators' direct term (Ts times 0, 1 or 1/2)
 
     def sat(v):
@@ -171,6 +173,5 @@ def pid(blk) -> SymbolicBlock:
     feeds = bool(blk.kp or blk.kd or (blk._direct() and blk.ki))
     model = _pid_model(None if blk.sample_time is None else blk.method, blk.sample_time, bool(blk.kd), feeds,
                        blk.anti_windup, lower, upper, blk.inputs[0].unit, blk.outputs[0].unit)
-    values = {name: getattr(blk, name) for name in model.parameter_names if name != "Ts"}
-    return SymbolicBlock(model, x0=list(blk.x0), **values) if blk.sample_time is None else SymbolicBlock(
-        model, x0=list(blk.x0), Ts=blk.sample_time, **values)
+    values = {name: blk.sample_time if name == "Ts" else getattr(blk, name) for name in model.parameter_names}
+    return SymbolicBlock(model, x0=list(blk.x0), **values)

@@ -11,7 +11,6 @@ in place (no function call) and differentiate as what they stand for.
 
 from __future__ import annotations
 
-import numpy as np
 import sympy as sp
 
 __all__ = ["grouped", "quotient", "root"]

@@ -1,10 +1,15 @@
-"""The equations of the library's simple blocks (Constant, Gain, Sum; DeadZone, Abs, Sign, Switch,
-MinMax, RateLimiter; UniformNoise), for the C backend.
+"""The equations of the library's blocks, for the C backend: here the static ones (Constant, Gain, Sum,
+Offset, Product, Mux, Demux; DeadZone, Abs, Sign, Quantizer, Saturation, Switch, MinMax), RateLimiter; the
+seeded noises (UniformNoise, WhiteNoise) in :mod:`.noise`, the time sources in :mod:`.sources`, the dynamic blocks
+(Integrator, ZeroOrderHold, Delay, StateSpace, TransferFunction, PID) in :mod:`.dynamic`, the tables
+(Lookup1D, Lookup2D, FromArray) in :mod:`.lookup`.
 
 ``Constant(...).as_symbolic()`` and its kin return these: a :class:`SymbolicBlock` with the same
-ports and values, so the master fuses them with the symbolic blocks around them. The Python
-blocks stay the fast path in Python; ``tests/blocks/symbolic/test_library_forms.py`` ties each
-to its equations.
+ports and values, so the master fuses them with the symbolic blocks around them and a diagram of them
+exports as an FMU. Each model is built once per structure. The Python blocks stay the fast path in
+Python; where the arithmetic is theirs (:mod:`.exact` keeps the order of operations) the equations give
+their bits. ``tests/blocks/symbolic/test_as_symbolic.py`` ties each to its equations. Relay (a memory
+switched by hysteresis events), TransportDelay (a buffer of past inputs) and Function (any Python) have none.
 """
 
 from __future__ import annotations
@@ -12,15 +17,14 @@ from __future__ import annotations
 from functools import cache
 
 import sympy as sp
-from sympy.codegen.cfunctions import log1p
 
 from ..units import element_units
 from .block import SymbolicBlock
-from .exact import grouped, quotient, root
+from .exact import grouped, quotient
 from .plant import Constraint, Input, Output, State, SymbolicParameter, SymbolicPlant
-from .random import pcg64_uniform
 
-__all__ = ["constant", "gain", "signed_sum", "elementwise", "switch", "minmax", "rate_limiter", "uniform_noise"]
+__all__ = ["constant", "gain", "signed_sum", "elementwise", "saturation", "offset", "product", "mux", "demux",
+           "switch", "minmax", "rate_limiter"]
 
 
 @cache
@@ -211,49 +215,3 @@ def _rate_limiter_model(n: int, discrete: bool, ts: float | None) -> SymbolicPla
 def rate_limiter(n: int, sample_time, y0, rising: float, falling: float, tau: float) -> SymbolicBlock:
     return SymbolicBlock(_rate_limiter_model(n, sample_time is not None, sample_time), x0=y0,
                          rising=rising, falling=falling, tau=tau)
-
-
-@cache
-def _uniform_noise_model(n: int, sample_time: float, offset: float, unit) -> SymbolicPlant:
-    """y_i = low_i + (high_i - low_i) r_i at hit k = round((t - offset) / Ts) (0 before), r_i the
-    (k n + i)-th draw of numpy's PCG64 stream seeded with ``seed``: a sampled model without states."""
-    t, seed = sp.Symbol("t"), sp.Symbol("seed")
-    low, high, units = sp.symbols(f"low0:{n}"), sp.symbols(f"high0:{n}"), element_units(unit, n)
-    k = sp.Max(0, sp.floor((t - offset) / sample_time + sp.Rational(1, 2)))
-    params = [SymbolicParameter(seed, 0.0, None, 0.0, 2.0 ** 53, "seed of numpy's PCG64 stream (an integer)")]
-    for name, symbols, default in (("low", low, -1.0), ("high", high, 1.0)):
-        params += [SymbolicParameter(s, default, u, description=f"{name}[{i + 1}]")
-                   for i, (s, u) in enumerate(zip(symbols, units))]
-    y = [low[i] + (high[i] - low[i]) * pcg64_uniform(seed, k * n + i) for i in range(n)]
-    return SymbolicPlant("UniformNoise", "y = low + (high - low) r, r the PCG64 draws of hit k",
-                         outputs=[Output("y", y, unit=units, description="bounded uniform noise")],
-                         parameters=params, time=t, sample_time=sample_time, offset=offset)
-
-
-def uniform_noise(n: int, sample_time: float, offset: float, unit, low, high, seed: int) -> SymbolicBlock:
-    values = {f"low{i}": v for i, v in enumerate(low)} | {f"high{i}": v for i, v in enumerate(high)}
-    return SymbolicBlock(_uniform_noise_model(n, float(sample_time), float(offset), unit), seed=float(seed), **values)
-
-
-@cache
-def _white_noise_model(n: int, sample_time: float, offset: float, unit) -> SymbolicPlant:
-    """y_i = sqrt(power / Ts) sqrt(-2 log1p(-r_i)) cos(2 pi s_i) (Box-Muller, in the Python block's order) at
-    hit k = round((t - offset) / Ts) (0 before), r_i and s_i the (2 k n + i)-th and (2 k n + n + i)-th draws of
-    numpy's PCG64 stream seeded with ``seed``: a sampled model without states. ``Ts`` is a parameter held at
-    the sample time (power / Ts is then the division the Python block does, not a product by 1 / Ts)."""
-    t, seed, power, ts = sp.symbols("t seed power Ts")
-    k = sp.Max(0, sp.floor((t - offset) / sample_time + sp.Rational(1, 2)))
-    params = [SymbolicParameter(seed, 0.0, None, 0.0, 2.0 ** 53, "seed of numpy's PCG64 stream (an integer)"),
-              SymbolicParameter(power, 0.1, None, 0.0, description="noise power: the power spectral density's height"),
-              SymbolicParameter(ts, sample_time, "s", sample_time, sample_time, "sample time (the model's; fixed)")]
-    scale = root(quotient(power, ts))
-    y = [grouped(scale * root(-2.0 * log1p(-pcg64_uniform(seed, 2 * k * n + i))))
-         * sp.cos(grouped(2 * sp.pi) * pcg64_uniform(seed, 2 * k * n + n + i)) for i in range(n)]
-    return SymbolicPlant("WhiteNoise", "y = sqrt(power / Ts) sqrt(-2 ln(1 - r)) cos(2 pi s), r, s the PCG64 draws of hit k",
-                         outputs=[Output("y", y, unit=element_units(unit, n), description="band-limited white noise")],
-                         parameters=params, time=t, sample_time=sample_time, offset=offset)
-
-
-def white_noise(n: int, sample_time: float, offset: float, unit, power: float, seed: int) -> SymbolicBlock:
-    return SymbolicBlock(_white_noise_model(n, float(sample_time), float(offset), unit), seed=float(seed), power=power,
-                         Ts=float(sample_time))
