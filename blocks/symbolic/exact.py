@@ -5,15 +5,16 @@ subexpressions turn divisions by one denominator into products by its reciprocal
 ``x0 = 1/q; a*x0, b*x0``) and it takes numbers out of square roots (``sqrt(-2.0*x)`` becomes
 ``1.414...*sqrt(-x)``): each changes the rounding. ``grouped(e)`` is ``e`` evaluated as one operand,
 printed ``(e)`` in Python, numpy and C, so ``grouped(grouped(a + b) + c)`` is Python's ``a + b + c`` to
-the bit; ``quotient(a, b)`` is one division ``a / b``; ``root(e)`` is one ``sqrt`` call. They are printed
-in place (no function call) and differentiate as what they stand for.
+the bit; ``quotient(a, b)`` is one division ``a / b``; ``sqrt_call(e)`` is one ``sqrt`` call. They are
+printed in place (no function call), differentiate and evaluate numerically (``evalf``) as what they
+stand for.
 """
 
 from __future__ import annotations
 
 import sympy as sp
 
-__all__ = ["grouped", "quotient", "root"]
+__all__ = ["grouped", "quotient", "sqrt_call"]
 
 
 class grouped(sp.Function):
@@ -32,6 +33,9 @@ class grouped(sp.Function):
 
     def _eval_is_extended_real(self):
         return self.args[0].is_extended_real
+
+    def _eval_evalf(self, prec):
+        return self.args[0]._eval_evalf(prec)
 
     def _print(self, printer):
         return f"({printer._print(self.args[0])})"
@@ -57,6 +61,9 @@ class quotient(sp.Function):
     def _eval_is_extended_real(self):
         return self.args[0].is_extended_real and self.args[1].is_extended_real
 
+    def _eval_evalf(self, prec):
+        return (self.args[0] / self.args[1])._eval_evalf(prec)
+
     def _print(self, printer):
         a, b = (printer._print(e) for e in self.args)
         return f"(({a})/({b}))"
@@ -64,13 +71,16 @@ class quotient(sp.Function):
     _ccode = _pythoncode = _numpycode = _print
 
 
-class root(sp.Function):
-    """``root(e) = sqrt(e)`` as one call (sympy's ``sqrt`` splits numeric factors out of ``e``)."""
+class sqrt_call(sp.Function):
+    """``sqrt_call(e) = sqrt(e)`` as one call (sympy's ``sqrt`` splits numeric factors out of ``e``)."""
 
     nargs = 1
 
     def fdiff(self, argindex=1):
-        return 1 / (2 * root(self.args[0]))
+        return 1 / (2 * sqrt_call(self.args[0]))
+
+    def _eval_evalf(self, prec):
+        return sp.sqrt(self.args[0])._eval_evalf(prec)
 
     def _ccode(self, printer):
         return f"sqrt({printer._print(self.args[0])})"

@@ -76,7 +76,7 @@ _ELEMENTWISE = {
         (u - upper, u > upper), (u - lower, u < lower), (sp.S.Zero, True))),
     "Abs": ((), sp.Abs),
     "Sign": ((), sp.sign),
-    "Quantizer": ((("interval", 0.5, 0.0, True),), _quantized),
+    "Quantizer": ((("interval", 0.5, 0, True),), _quantized),
 }
 
 

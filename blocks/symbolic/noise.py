@@ -12,7 +12,7 @@ from sympy.codegen.cfunctions import log1p
 
 from ..units import element_units
 from .block import SymbolicBlock
-from .exact import grouped, quotient, root
+from .exact import grouped, quotient, sqrt_call
 from .plant import Output, SymbolicParameter, SymbolicPlant
 from .random import pcg64_uniform
 
@@ -52,8 +52,8 @@ def _white_noise_model(n: int, sample_time: float, offset: float, unit) -> Symbo
     params = [SymbolicParameter(seed, 0.0, None, 0.0, 2.0 ** 53, "seed of numpy's PCG64 stream (an integer)"),
               SymbolicParameter(power, 0.1, None, 0.0, description="noise power: the power spectral density's height"),
               SymbolicParameter(ts, sample_time, "s", sample_time, sample_time, "sample time (the model's; fixed)")]
-    scale = root(quotient(power, ts))
-    y = [grouped(scale * root(-2.0 * log1p(-pcg64_uniform(seed, 2 * k * n + i))))
+    scale = sqrt_call(quotient(power, ts))
+    y = [grouped(scale * sqrt_call(-2.0 * log1p(-pcg64_uniform(seed, 2 * k * n + i))))
          * sp.cos(grouped(2 * sp.pi) * pcg64_uniform(seed, 2 * k * n + n + i)) for i in range(n)]
     return SymbolicPlant("WhiteNoise", "y = sqrt(power / Ts) sqrt(-2 ln(1 - r)) cos(2 pi s), r, s the PCG64 draws of hit k",
                          outputs=[Output("y", y, unit=element_units(unit, n), description="band-limited white noise")],

@@ -12,6 +12,7 @@ from blocks import (PID, Abs, Chirp, Clock, Constant, DeadZone, Delay, Demux, Fr
                     StateSpace, Step, Sum, Switch, TransferFunction, UniformNoise, WhiteNoise, ZeroOrderHold)
 from blocks.robots.tracking import TrackingLaw
 from blocks.robots.unicycle import Unicycle
+from blocks.errors import BlockError
 from blocks.testing import check_block
 
 CASES = {
@@ -150,3 +151,29 @@ def test_same_values_at_random_points(name, data):
             assert np.allclose(got, want, rtol=1e-13, atol=1e-13)
         else:  # the same operations in the same order (UniformNoise, WhiteNoise: the same draws)
             assert np.array_equal(got, want)
+
+
+@pytest.mark.parametrize("name, values, message", [
+    ("Pulse", dict(period=0.0), r"plant 'Pulse': parameters violate period > 0 \(period=0.0\): the period must be > 0 s"),
+    ("Chirp", dict(t1=0.0), r"plant 'Chirp': parameters violate t1 > 0 \(t1=0.0\): t1 must be > 0 s"),
+    ("Quantizer", dict(interval=0.0), r"plant 'Quantizer': parameters violate interval > 0 \(interval=0.0\): "
+                                          r"interval must be > 0"),
+    ("Saturation", dict(lower1=0.6), r"plant 'Saturation': parameters violate lower1 <= upper1 \(lower1=0.6, "
+                                     r"upper1=0.5\): lower1 must not exceed upper1"),
+    ("Lookup1D", dict(bp2=0.4), r"plant 'Lookup1D': parameters violate bp1 < bp2 \(bp1=0.5, bp2=0.4\): the "
+                                r"breakpoints must increase"),
+    ("PID", dict(tf=0.0), r"plant 'PID': parameters violate tf > 0 \(tf=0.0\): tf must be > 0 s"),
+    ("WhiteNoise", dict(Ts=0.02), r"plant 'WhiteNoise': parameter 'Ts' = 0.02 s is outside its range \[0.01, 0.01\] s"),
+])
+def test_a_form_refuses_the_values_its_block_refuses(name, values, message):
+    """The Python block checks its arguments; its form (its values tuned, as in a sweep or an FMU) checks them too."""
+    form = CASES[name]().as_symbolic()
+    current = dict(zip(form.model.parameter_names, form.params_values))
+    with pytest.raises(BlockError, match=message):
+        type(form)(form.model, **(current | values))
+
+
+def test_a_table_whose_times_repeat_has_no_equations():
+    blk = FromArray([0.0, 1.0, 1.0, 2.0], [0.0, 1.0, 3.0, 2.0])  # a jump at t = 1: the Python block's alone
+    assert blk.as_symbolic() is None
+    assert blk.evaluate(1.0)["y"][0] == 3.0
