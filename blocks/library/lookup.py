@@ -78,6 +78,7 @@ class Lookup1D(Block):
         return (self.law(u[0][0]),)
 
     def as_symbolic(self):
+        """Its equations (:func:`blocks.symbolic.lookup.lookup1d`; None beyond 64 breakpoints)."""
         from ..symbolic.lookup import lookup1d
 
         return lookup1d(self.breakpoints, self.table, self.method, self.extrapolation, self.inputs[0].unit,
@@ -115,6 +116,7 @@ class Lookup2D(Block):
         return ([self.law(u[0][0], u[1][0])],)
 
     def as_symbolic(self):
+        """Its equations (:func:`blocks.symbolic.lookup.lookup2d`; None beyond 256 entries)."""
         from ..symbolic.lookup import lookup2d
 
         return lookup2d(self.rows, self.cols, self.table, self.method, self.extrapolation, self.outputs[0].unit)

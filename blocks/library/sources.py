@@ -124,7 +124,8 @@ class FromArray(Block):
         return ([p + w * (q - p) for p, q in zip(a, b)],)
 
     def as_symbolic(self):
-        """Its equations (None where two times are equal)."""
+        """Its equations (:func:`blocks.symbolic.lookup.from_array`; None where two times are equal or
+        beyond 64 rows)."""
         from ..symbolic.lookup import from_array
 
         return from_array(self.time, self.rows, self.linear, self.outputs[0].unit, self.sample_time, self.offset)

@@ -13,6 +13,7 @@ from blocks import (PID, Abs, Chirp, Clock, Constant, DeadZone, Delay, Demux, Fr
 from blocks.robots.tracking import TrackingLaw
 from blocks.robots.unicycle import Unicycle
 from blocks.errors import BlockError
+from blocks.symbolic.lookup import MAX_ROWS
 from blocks.testing import check_block
 
 CASES = {
@@ -160,8 +161,7 @@ def test_same_values_at_random_points(name, data):
                                           r"interval must be > 0"),
     ("Saturation", dict(lower1=0.6), r"plant 'Saturation': parameters violate lower1 <= upper1 \(lower1=0.6, "
                                      r"upper1=0.5\): lower1 must not exceed upper1"),
-    ("Lookup1D", dict(bp2=0.4), r"plant 'Lookup1D': parameters violate bp1 < bp2 \(bp1=0.5, bp2=0.4\): the "
-                                r"breakpoints must increase"),
+    ("Lookup1D", dict(bp2=0.4), r"plant 'Lookup1D': parameter 'bp2' = 0.4 m is outside its range \[1, 1\] m$"),
     ("PID", dict(tf=0.0), r"plant 'PID': parameters violate tf > 0 \(tf=0.0\): tf must be > 0 s"),
     ("WhiteNoise", dict(Ts=0.02), r"plant 'WhiteNoise': parameter 'Ts' = 0.02 s is outside its range \[0.01, 0.01\] s"),
 ])
@@ -173,7 +173,12 @@ def test_a_form_refuses_the_values_its_block_refuses(name, values, message):
         type(form)(form.model, **(current | values))
 
 
-def test_a_table_whose_times_repeat_has_no_equations():
+def test_a_table_whose_times_repeat_or_a_large_table_has_no_equations():
     blk = FromArray([0.0, 1.0, 1.0, 2.0], [0.0, 1.0, 3.0, 2.0])  # a jump at t = 1: the Python block's alone
     assert blk.as_symbolic() is None
     assert blk.evaluate(1.0)["y"][0] == 3.0
+    n = MAX_ROWS + 1
+    assert FromArray(np.arange(n), np.arange(n)).as_symbolic() is None
+    assert Lookup1D(np.arange(n), np.arange(n)).as_symbolic() is None
+    assert Lookup1D(np.arange(n - 1), np.arange(n - 1)).as_symbolic() is not None
+    assert Lookup2D(np.arange(16), np.arange(17), np.ones((16, 17))).as_symbolic() is None
