@@ -1,10 +1,15 @@
-"""The equations of the library's simple blocks (Constant, Gain, Sum; DeadZone, Abs, Sign, Switch,
-MinMax, RateLimiter; UniformNoise), for the C backend.
+"""The equations of the library's blocks, for the C backend: here the static ones (Constant, Gain, Sum,
+Offset, Product, Mux, Demux; DeadZone, Abs, Sign, Quantizer, Saturation, Switch, MinMax), RateLimiter; the
+seeded noises (UniformNoise, WhiteNoise) in :mod:`.noise`, the time sources in :mod:`.sources`, the dynamic blocks
+(Integrator, ZeroOrderHold, Delay, StateSpace, TransferFunction, PID) in :mod:`.dynamic`, the tables
+(Lookup1D, Lookup2D, FromArray) in :mod:`.lookup`.
 
 ``Constant(...).as_symbolic()`` and its kin return these: a :class:`SymbolicBlock` with the same
-ports and values, so the master fuses them with the symbolic blocks around them. The Python
-blocks stay the fast path in Python; ``tests/blocks/symbolic/test_library_forms.py`` ties each
-to its equations.
+ports and values, so the master fuses them with the symbolic blocks around them and a diagram of them
+exports as an FMU. Each model is built once per structure. The Python blocks stay the fast path in
+Python; where the arithmetic is theirs (:mod:`.exact` keeps the order of operations) the equations give
+their bits. ``tests/blocks/symbolic/test_as_symbolic.py`` ties each to its equations. Relay (a memory
+switched by hysteresis events), TransportDelay (a buffer of past inputs) and Function (any Python) have none.
 """
 
 from __future__ import annotations
@@ -15,10 +20,11 @@ import sympy as sp
 
 from ..units import element_units
 from .block import SymbolicBlock
-from .plant import Input, Output, State, SymbolicParameter, SymbolicPlant
-from .random import pcg64_uniform
+from .exact import grouped, quotient
+from .plant import Constraint, Input, Output, State, SymbolicParameter, SymbolicPlant
 
-__all__ = ["constant", "gain", "signed_sum", "elementwise", "switch", "minmax", "rate_limiter", "uniform_noise"]
+__all__ = ["constant", "gain", "signed_sum", "elementwise", "saturation", "offset", "product", "mux", "demux",
+           "switch", "minmax", "rate_limiter"]
 
 
 @cache
@@ -57,27 +63,109 @@ def signed_sum(signs, n: int) -> SymbolicBlock:
     return SymbolicBlock(_sum_model(tuple(signs), n))
 
 
-#: The element-wise blocks of ``blocks.library.discontinuities``: their parameters and sympy law.
+def _quantized(u, q):
+    """``q copysign(floor(|u / q| + 1/2), u / q)`` (a product by sign(u / q), which is +-1 or 0: exact)."""
+    v = quotient(u, q)
+    return q * sp.floor(sp.Abs(v) + sp.Rational(1, 2)) * sp.sign(v)
+
+
+#: The element-wise blocks of ``blocks.library.discontinuities``: their parameters (name, default, min,
+#: whether it must be > min) and sympy law.
 _ELEMENTWISE = {
-    "DeadZone": (("lower", "upper"), lambda u, lower, upper: sp.Piecewise(
+    "DeadZone": ((("lower", 0.0, -sp.oo, False), ("upper", 0.0, -sp.oo, False)), lambda u, lower, upper: sp.Piecewise(
         (u - upper, u > upper), (u - lower, u < lower), (sp.S.Zero, True))),
     "Abs": ((), sp.Abs),
     "Sign": ((), sp.sign),
+    "Quantizer": ((("interval", 0.5, 0, True),), _quantized),
 }
 
 
 @cache
 def _elementwise_model(kind: str, n: int) -> SymbolicPlant:
-    names, law = _ELEMENTWISE[kind]
-    u, p = sp.symbols(f"u0:{n}"), [sp.Symbol(name) for name in names]
+    spec, law = _ELEMENTWISE[kind]
+    u, p = sp.symbols(f"u0:{n}"), [sp.Symbol(name) for name, *_ in spec]
     return SymbolicPlant(kind, f"element-wise {kind}", inputs=[Input("u", list(u))],
-                         parameters=[SymbolicParameter(s, 0.0) for s in p],
+                         parameters=[SymbolicParameter(s, default, None, low) for s, (_, default, low, _) in zip(p, spec)],
+                         constraints=[Constraint(s > low, f"{s} must be > {low}")
+                                      for s, (_, _, low, strict) in zip(p, spec) if strict],
                          outputs=[Output("y", [law(ui, *p) for ui in u])])
 
 
 def elementwise(kind: str, n: int, **values) -> SymbolicBlock | None:
-    """DeadZone (``lower``, ``upper``), Abs or Sign on ``n`` elements, as equations (None for another kind)."""
+    """DeadZone (``lower``, ``upper``), Abs, Sign or Quantizer (``interval``) on ``n`` elements, as
+    equations (None for another kind)."""
     return SymbolicBlock(_elementwise_model(kind, n), **values) if kind in _ELEMENTWISE else None
+
+
+@cache
+def _saturation_model(n: int) -> SymbolicPlant:
+    u, lower, upper = sp.symbols(f"u0:{n}"), sp.symbols(f"lower0:{n}"), sp.symbols(f"upper0:{n}")
+    params = [SymbolicParameter(s, default, description=f"{name}[{i + 1}]")
+              for name, symbols, default in (("lower", lower, -1.0), ("upper", upper, 1.0))
+              for i, s in enumerate(symbols)]
+    return SymbolicPlant("Saturation", "y = min(max(u, lower), upper)", inputs=[Input("u", list(u))],
+                         parameters=params, constraints=[Constraint(a <= b, f"{a} must not exceed {b}")
+                                                         for a, b in zip(lower, upper)],
+                         outputs=[Output("y", [sp.Min(sp.Max(ui, a), b) for ui, a, b in zip(u, lower, upper)])])
+
+
+def saturation(lower, upper) -> SymbolicBlock:
+    values = {f"lower{i}": v for i, v in enumerate(lower)} | {f"upper{i}": v for i, v in enumerate(upper)}
+    return SymbolicBlock(_saturation_model(len(lower)), **values)
+
+
+@cache
+def _offset_model(n: int) -> SymbolicPlant:
+    u, b = sp.symbols(f"u0:{n}"), sp.symbols(f"b0:{n}")
+    return SymbolicPlant("Offset", "y = u + b", inputs=[Input("u", list(u), description="signal")],
+                         parameters=[SymbolicParameter(s, 0.0, description=f"b[{i + 1}]") for i, s in enumerate(b)],
+                         outputs=[Output("y", [ui + bi for ui, bi in zip(u, b)], description="u + b")])
+
+
+def offset(b) -> SymbolicBlock:
+    return SymbolicBlock(_offset_model(len(b)), **{f"b{i}": v for i, v in enumerate(b)})
+
+
+@cache
+def _product_model(ops: str, n: int) -> SymbolicPlant:
+    """The inputs multiplied or divided in turn from 1, as the Python block (grouped: its rounding)."""
+    us = [sp.symbols(f"u{j + 1}_0:{n}") for j in range(len(ops))]
+    y = []
+    for i in range(n):
+        acc = us[0][i] if ops[0] == "*" else quotient(1, us[0][i])
+        for op, u in zip(ops[1:], us[1:]):
+            acc = grouped(acc * u[i]) if op == "*" else quotient(acc, u[i])
+        y.append(acc)
+    return SymbolicPlant("Product", f"y = element-wise product {ops} of the inputs", outputs=[Output("y", y)],
+                         inputs=[Input(f"u{j + 1}", list(u)) for j, u in enumerate(us)])
+
+
+def product(ops: str, n: int) -> SymbolicBlock:
+    return SymbolicBlock(_product_model(ops, n))
+
+
+@cache
+def _mux_model(sizes: tuple) -> SymbolicPlant:
+    us = [sp.symbols(f"u{j + 1}_0:{s}") for j, s in enumerate(sizes)]
+    return SymbolicPlant("Mux", "y = [u1, u2, ...]", inputs=[Input(f"u{j + 1}", list(u)) for j, u in enumerate(us)],
+                         outputs=[Output("y", [ui for u in us for ui in u])])
+
+
+def mux(sizes) -> SymbolicBlock:
+    return SymbolicBlock(_mux_model(tuple(sizes)))
+
+
+@cache
+def _demux_model(sizes: tuple) -> SymbolicPlant:
+    u, outputs, a = sp.symbols(f"u0:{sum(sizes)}"), [], 0
+    for j, s in enumerate(sizes):
+        outputs.append(Output(f"y{j + 1}", list(u[a:a + s])))
+        a += s
+    return SymbolicPlant("Demux", "[y1, y2, ...] = u", inputs=[Input("u", list(u))], outputs=outputs)
+
+
+def demux(sizes) -> SymbolicBlock:
+    return SymbolicBlock(_demux_model(tuple(sizes)))
 
 
 @cache
@@ -127,25 +215,3 @@ def _rate_limiter_model(n: int, discrete: bool, ts: float | None) -> SymbolicPla
 def rate_limiter(n: int, sample_time, y0, rising: float, falling: float, tau: float) -> SymbolicBlock:
     return SymbolicBlock(_rate_limiter_model(n, sample_time is not None, sample_time), x0=y0,
                          rising=rising, falling=falling, tau=tau)
-
-
-@cache
-def _uniform_noise_model(n: int, sample_time: float, offset: float, unit) -> SymbolicPlant:
-    """y_i = low_i + (high_i - low_i) r_i at hit k = round((t - offset) / Ts) (0 before), r_i the
-    (k n + i)-th draw of numpy's PCG64 stream seeded with ``seed``: a sampled model without states."""
-    t, seed = sp.Symbol("t"), sp.Symbol("seed")
-    low, high, units = sp.symbols(f"low0:{n}"), sp.symbols(f"high0:{n}"), element_units(unit, n)
-    k = sp.Max(0, sp.floor((t - offset) / sample_time + sp.Rational(1, 2)))
-    params = [SymbolicParameter(seed, 0.0, None, 0.0, 2.0 ** 53, "seed of numpy's PCG64 stream (an integer)")]
-    for name, symbols, default in (("low", low, -1.0), ("high", high, 1.0)):
-        params += [SymbolicParameter(s, default, u, description=f"{name}[{i + 1}]")
-                   for i, (s, u) in enumerate(zip(symbols, units))]
-    y = [low[i] + (high[i] - low[i]) * pcg64_uniform(seed, k * n + i) for i in range(n)]
-    return SymbolicPlant("UniformNoise", "y = low + (high - low) r, r the PCG64 draws of hit k",
-                         outputs=[Output("y", y, unit=units, description="bounded uniform noise")],
-                         parameters=params, time=t, sample_time=sample_time, offset=offset)
-
-
-def uniform_noise(n: int, sample_time: float, offset: float, unit, low, high, seed: int) -> SymbolicBlock:
-    values = {f"low{i}": v for i, v in enumerate(low)} | {f"high{i}": v for i, v in enumerate(high)}
-    return SymbolicBlock(_uniform_noise_model(n, float(sample_time), float(offset), unit), seed=float(seed), **values)
