@@ -11,7 +11,7 @@ import sympy as sp
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
-from blocks import Gain, Lookup1D
+from blocks import Gain, TransportDelay
 from blocks.symbolic import Output, State, SymbolicBlock, SymbolicParameter, SymbolicPlant, SymbolicSystem
 from fmus.export import export_fmu, fmu_files
 from fmus.export.fmu import resolve_model
@@ -128,8 +128,8 @@ def test_what_the_exporter_refuses(tmp_path):
         export_fmu(SINE, tmp_path / "s.fmu", name="my model", binary=False)
     with pytest.raises(ValueError, match=r"model name must be a C identifier .*got '2fast'"):
         export_fmu(Gain(2.0), tmp_path / "g.fmu", name="2fast", binary=False)
-    with pytest.raises(ValueError, match=r"Lookup1D has no equations .*runs in Python only and cannot be exported"):
-        export_fmu(Lookup1D([0.0, 1.0], [0.0, 2.0]), tmp_path / "l.fmu", binary=False)
+    with pytest.raises(ValueError, match=r"TransportDelay has no equations .*runs in Python only and cannot be exported"):
+        export_fmu(TransportDelay(0.1), tmp_path / "l.fmu", binary=False)
     with pytest.raises(TypeError, match=r"cannot export float: give a SymbolicSystem, a SymbolicPlant"):
         export_fmu(1.5, tmp_path / "f.fmu", binary=False)
     x = sp.Symbol("x")

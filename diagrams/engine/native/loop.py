@@ -28,6 +28,8 @@ def native_fixed_step(run):
     log = prog.log_buffers(len(range(0, n, every)) + 2, run.keep)  # + point n and t_end
     plain = type(run.times) is list  # else it tells progress(t, t_end) as the run advances: about 100 calls
     done, chunk = 0, max(1, n if plain else -(-n // CHUNKS))
+    if not plain:
+        run.times.reached(run.t0)  # as the Python loop tells it, at its first point
     for k_from in range(0, n, chunk):
         rows, failed = prog.fixed_steps(run.t0, run.dt, k_from, min(n, k_from + chunk), every, run.rk4, log, done)
         done += rows

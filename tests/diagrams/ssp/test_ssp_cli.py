@@ -13,10 +13,10 @@ from fmus import FmuBlock
 
 
 def test_export_ssp_of_a_scenario_names_the_block_it_cannot_export(tmp_path, capsys):
-    assert main(["export-ssp", "examples.pid_msd", "--out", str(tmp_path / "pid.ssp")]) == 1
+    assert main(["export-ssp", "examples.thermostat", "--out", str(tmp_path / "room.ssp")]) == 1
     err = capsys.readouterr().err
-    assert "error: block 'ref' (Step 'ref'" in err and "cannot go into an SSP: only FmuBlocks and blocks with equations" in err
-    assert not (tmp_path / "pid.ssp").exists()
+    assert "error: block 'relay' (Relay 'relay'" in err and "cannot go into an SSP: only FmuBlocks and blocks with equations" in err
+    assert not (tmp_path / "room.ssp").exists()
 
 
 def test_run_ssp_writes_the_result(ssp_fmus, tmp_path, capsys):

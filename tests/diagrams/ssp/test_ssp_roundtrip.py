@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from lxml import etree
 
-from blocks import Step
+from blocks import TransportDelay
 from blocks.symbolic import PlantBlock
 from diagrams import Diagram, simulate
 from diagrams.ssp import SspError, export_ssp, load_ssp
@@ -89,9 +89,10 @@ def test_the_written_files_are_valid_against_the_ssp_schemas_and_fmpy_reads_them
 
 def test_a_block_that_cannot_be_exported_is_refused_by_name(ssp_fmus, tmp_path):
     d = _diagram(ssp_fmus, with_plant=False)
-    d.add("ref", Step(0.1))
-    with pytest.raises(SspError, match=r"block 'ref' \(Step 'ref'.*\) cannot go into an SSP: only FmuBlocks and "
-                                       r"blocks with equations .* a Step has no equations \(it runs in Python only\)"):
+    d.add("ref", TransportDelay(0.1))
+    with pytest.raises(SspError, match=r"block 'ref' \(TransportDelay 'ref'.*\) cannot go into an SSP: only FmuBlocks "
+                                       r"and blocks with equations .* a TransportDelay has no equations \(it runs in "
+                                       r"Python only\)"):
         export_ssp(d, tmp_path / "x.ssp", dt=DT, t_end=T_END)
     assert not (tmp_path / "x.ssp").exists()
 
