@@ -41,6 +41,8 @@ from typing import Any, Callable, Iterable, Mapping, Sequence
 
 import numpy as np
 import sympy as sp
+from sympy.printing.numpy import NumPyPrinter
+from sympy.printing.pycode import PythonCodePrinter
 
 __all__ = [
     "State",
@@ -77,6 +79,29 @@ def as_identifier(text: str) -> str:
     name = re.sub(r"\W+", "_", text).strip("_") or "model"
     return name if is_identifier(name) else f"d_{name}"
 _BACKENDS = ("math", "numpy")
+
+
+class _ExactFloats:
+    """Floats printed with the 17 digits a double may need (sympy's Python printers give 15, so
+    ``Float(1/3)`` became 0.333333333333333, two digits short of the C printer's)."""
+
+    def _print_Float(self, expr):
+        return repr(float(expr))
+
+
+class _MathPrinter(_ExactFloats, PythonCodePrinter):
+    pass
+
+
+class _NumPyFloatPrinter(_ExactFloats, NumPyPrinter):
+    pass
+
+
+def _printer(backend: str):
+    """The printer lambdify would take for ``backend``, with :class:`_ExactFloats`."""
+    cls = _MathPrinter if backend == "math" else _NumPyFloatPrinter
+    return cls({"fully_qualified_modules": False, "inline": True, "allow_unknown_functions": True,
+                "user_functions": {}})
 _JACOBIANS = ("dfdx", "dfdu", "dgdx", "dgdu")
 
 
@@ -750,7 +775,8 @@ class SymbolicPlant:
         exprs = list(exprs)
         if not exprs:
             return lambda t, x, u, p: []
-        return sp.lambdify(self._args(), exprs, modules=backend, cse=True, docstring_limit=0)
+        return sp.lambdify(self._args(), exprs, modules=backend, cse=True, docstring_limit=0,
+                           printer=_printer(backend))
 
     def function(self, which: str, backend: str = "math") -> Callable:
         """``f`` (derivatives or updates) or ``g`` (outputs) as a numeric function ``(t, x, u, p)``,

@@ -249,3 +249,13 @@ def test_construction_errors_name_the_plant_and_the_problem():
         SymbolicParameter(k, 1.0, "1", 3.0, 2.0)
     with pytest.raises(ValueError, match="must be finite"):
         State(x, float("inf"))
+
+
+@pytest.mark.parametrize("backend", ["math", "numpy"])
+def test_float_constants_keep_every_digit_in_python(backend):
+    """sympy's Python printers write a Float with 15 digits (1/3 as 0.333333333333333); the model's
+    functions keep the double's 17, as its C does."""
+    u = sp.Symbol("u")
+    third, near = sp.Float(1 / 3), sp.Float(0.30000000000000004)
+    m = SymbolicPlant("floats", "floats", inputs=[Input("u", [u])], outputs=[Output("y", [third * u, near * u])])
+    assert [float(v) for v in m.numeric(backend=backend).outputs([], [3.0])] == [(1 / 3) * 3.0, 0.30000000000000004 * 3.0]
