@@ -8,8 +8,6 @@ The loop runs in one call, or in up to 100 chunks where ``progress`` is watched.
 
 from __future__ import annotations
 
-import numpy as np
-
 from ..codegen import END
 
 __all__ = ["native_fixed_step"]

@@ -1,16 +1,14 @@
 """The exact Jacobian of a diagram of equations, for SciPy's implicit solvers."""
 
 import numpy as np
-import pytest
 import sympy as sp
 from hypothesis import given, settings, strategies as st
 
 from blocks import Block, Constant, Gain, Port, Sum
-from blocks.robots.tracking import TrackingLaw
-from blocks.robots.unicycle import Unicycle
 from blocks.symbolic import Input, Output, State, SymbolicBlock, SymbolicPlant
 from diagrams import Diagram, compile_diagram, simulate
 from diagrams.engine.jacobian import exact_jacobian
+from tests.example_diagrams import tracking_diagram
 
 
 def circle():
@@ -18,18 +16,6 @@ def circle():
     t = sp.Symbol("t")
     return SymbolicBlock(SymbolicPlant("circle", "unit circle", time=t, outputs=[
         Output("q", [sp.cos(t), sp.sin(t), t + sp.pi / 2]), Output("U", [sp.S.One, sp.S.One])]))
-
-
-def tracking_diagram(reference=None):
-    d = Diagram("tracking")
-    d.add("ref", reference or circle())
-    d.add("law", TrackingLaw())
-    d.add("robot", Unicycle(q0=(0.5, -0.5, 0.0)))
-    d.connect("ref.q", "law.q_r")
-    d.connect("ref.U", "law.U_r")
-    d.connect("robot.q", "law.q")
-    d.connect("law.U", "robot.U")
-    return d
 
 
 def stiff_diagram():
@@ -61,7 +47,7 @@ def finite_differences(c, t, x, h=1e-6):
 @settings(max_examples=20, deadline=None)
 @given(st.floats(0, 10), st.lists(st.floats(-2, 2), min_size=3, max_size=3))
 def test_chain_rule_through_the_diagram_against_finite_differences(t, x):
-    c = compile_diagram(tracking_diagram(), 1e-3, backend="python")
+    c = compile_diagram(tracking_diagram(circle()), 1e-3, backend="python")
     jac = exact_jacobian(c)
     assert np.allclose(jac(t, x), finite_differences(c, t, x), rtol=1e-6, atol=1e-7)
 

@@ -13,6 +13,7 @@ from diagrams import Diagram, DiagramError, SimulationError, compile_diagram, si
 from diagrams.engine import backend as backend_module
 from diagrams.engine.backend import NativeBackendWarning
 from diagrams.engine.native import find_compiler
+from tests.example_diagrams import loop_diagram, tracking_diagram
 from tests.example_plants import oscillator, saturated_law
 
 try:
@@ -21,20 +22,6 @@ except Exception as exc:  # noqa: BLE001
     pytest.skip(f"no C compiler: {exc}", allow_module_level=True)
 
 x, u = sp.symbols("x u")
-
-
-def loop_diagram(k_value=4.0, law=None):
-    """The oscillator under a law (default: the saturated PD) of the error to a constant reference."""
-    d = Diagram("loop")
-    d.add("m", SymbolicBlock(oscillator(), k=k_value))
-    d.add("ctrl", law or SymbolicBlock(saturated_law()))
-    d.add("ref", Constant(0.25))
-    d.add("err", Sum("+-"))
-    d.connect("m.pos", "err.u1")
-    d.connect("ref.y", "err.u2")
-    d.connect("err.y", "ctrl.e")
-    d.connect("ctrl.F", "m.F")
-    return d
 
 
 def same(r1, r2, rel=0.0):
@@ -227,33 +214,20 @@ def test_uniform_noise_fuses_into_the_c_loop_with_numpys_draws(period, offset):
     assert len(np.unique(ref["noise.y"])) > 0.5 / max(period, 0.01)  # a new draw every hit
 
 
-def tracking_diagram(radius=1.0):
-    from blocks.robots.tracking import TrackingLaw
-    from blocks.robots.trajectories import Circle
-    from blocks.robots.unicycle import Unicycle
-    d = Diagram("tracking")
-    d.add("ref", Circle(radius=radius, omega=1.0))
-    d.add("law", TrackingLaw(kx=2.0, ky=5.0, kth=2.0))
-    d.add("robot", Unicycle(q0=(0.5, -0.5, 0.0)))
-    d.connect("ref.q", "law.q_r")
-    d.connect("ref.U", "law.U_r")
-    d.connect("robot.q", "law.q")
-    d.connect("law.U", "robot.U")
-    return d
-
 
 def test_time_only_blocks_are_computed_once_per_distinct_time_to_the_same_bits():
+    from blocks.robots.trajectories import Circle
     """The reference depends on t alone: the C loop skips it where RK4 repeats a time (the second and
     third stages, the last stage and the next point). Every run starts afresh: two runs of one library
     with other radii, a run of several C calls (a progress callback) and a shortened last step give
     the Python backend's bits."""
-    compiled = {r: compile_diagram(tracking_diagram(r), 1e-3, backend="c") for r in (1.0, 2.0)}
+    compiled = {r: compile_diagram(tracking_diagram(Circle(radius=r, omega=1.0)), 1e-3, backend="c") for r in (1.0, 2.0)}
     text = compiled[1.0].native.source.text
     hoisted = text[text.index("if (t != *t_sources)"):text.index("*t_sources = t;")]
     assert "ref: Circle" in hoisted and "law: TrackingLaw" not in hoisted and "robot" not in hoisted
     for r in (2.0, 1.0, 2.0):
-        same(simulate(tracking_diagram(r), 1.5, 1e-3, backend="python"), simulate(compiled[r], 1.5, 1e-3))
+        same(simulate(tracking_diagram(Circle(radius=r, omega=1.0)), 1.5, 1e-3, backend="python"), simulate(compiled[r], 1.5, 1e-3))
     seen = []
-    same(simulate(tracking_diagram(1.0), 1.2345, 1e-3, backend="python", progress=lambda t, t_end: seen.append(t)),
+    same(simulate(tracking_diagram(Circle(radius=1.0, omega=1.0)), 1.2345, 1e-3, backend="python", progress=lambda t, t_end: seen.append(t)),
          simulate(compiled[1.0], 1.2345, 1e-3, progress=lambda t, t_end: None))
     assert len(seen) > 1

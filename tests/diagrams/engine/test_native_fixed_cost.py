@@ -6,33 +6,15 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from blocks import Constant, Sum
 from blocks.symbolic import Input, Output, State, SymbolicBlock, SymbolicParameter, SymbolicPlant
 from diagrams import BlockContractError, Diagram, compile_diagram, simulate
 from diagrams.engine.native import find_compiler
-from tests.example_plants import oscillator, saturated_law
+from tests.example_diagrams import loop_diagram
 
 try:
     find_compiler()
 except Exception as exc:  # noqa: BLE001
     pytest.skip(f"no C compiler: {exc}", allow_module_level=True)
-
-OSC, PD = oscillator(), saturated_law()
-
-
-def loop_diagram(k_value=4.0, ctrl=None):
-    """The oscillator under the saturated PD of the error to a constant reference (all fused)."""
-    d = Diagram("loop")
-    d.add("m", SymbolicBlock(OSC, k=k_value))
-    d.add("ctrl", ctrl or SymbolicBlock(PD))
-    d.add("ref", Constant(0.25))
-    d.add("err", Sum("+-"))
-    d.connect("m.pos", "err.u1")
-    d.connect("ref.y", "err.u2")
-    d.connect("err.y", "ctrl.e")
-    d.connect("ctrl.F", "m.F")
-    return d
-
 
 def decay_diagram(rate):
     """x' = -rate x from x = 1 (another equation for each rate: another library)."""
@@ -118,7 +100,7 @@ class TwoValuedPI(SymbolicBlock):
 
 
 def test_python_written_late_is_still_checked_at_its_first_evaluation():
-    compiled = compile_diagram(loop_diagram(ctrl=TwoValuedPI(discrete_pi())), 1e-3, backend="c")
+    compiled = compile_diagram(loop_diagram(law=TwoValuedPI(discrete_pi())), 1e-3, backend="c")
     assert compiled.native.whole
     simulate(compiled, 0.1, 1e-3)  # the C loop evaluates the equations, not the Python
     with pytest.raises(BlockContractError) as info:
