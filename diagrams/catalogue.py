@@ -4,7 +4,8 @@ Every :class:`~blocks.core.Block` class that :mod:`blocks` exports is listed. A 
 with its default arguments is described from that instance (its ports as built, their sizes, units and
 direct feedthrough); one that needs arguments (a function, a system, a sample time) is described from
 its class: its signature, its declared :class:`~blocks.core.Parameter` s and its docstring, and the
-catalogue says so. Nothing here is written by hand, so it cannot drift from the code.
+catalogue says so. A block built says whether it gives its equations (``as_symbolic()``: the C backend
+fuses it, ``fmus.export_fmu`` exports it) or runs in Python only. Nothing here is written by hand, so it cannot drift from the code.
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ class Entry:
     parameters: list = field(default_factory=list)  # (name, default, unit, range, doc)
     arguments: list = field(default_factory=list)   # (name, default) of the constructor
     kind: str = ""
+    equations: bool | None = None  # as built: gives its equations (as_symbolic); None from the class
 
 
 def block_classes() -> dict[str, type]:
@@ -82,7 +84,7 @@ def _describe(name: str, cls: type) -> Entry:
         except Exception:  # noqa: BLE001 - a class whose defaults do not build is described from its class
             block = None
     if block is not None:
-        e.source, e.kind = "instance", _kind(block)
+        e.source, e.kind, e.equations = "instance", _kind(block), block.as_symbolic() is not None
         for p in block.inputs:
             e.ports.append(("in", p.name, p.size, p.unit, "", p.description))
         for p in block.outputs:
@@ -133,7 +135,8 @@ def _parameter_rows(e: Entry, full: bool) -> list[str]:
 
 def _source_line(e: Entry) -> str:
     if e.source == "instance":
-        return f"({e.kind}; ports as built with the default arguments)"
+        law = "equations: fuses into C, exports as an FMU" if e.equations else "Python only"
+        return f"({e.kind}; {law}; ports as built with the default arguments)"
     return f"(described from its class: it needs {', '.join(e.needs) or 'other arguments'}; ports depend on them)"
 
 

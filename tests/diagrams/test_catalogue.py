@@ -28,7 +28,10 @@ def test_a_block_built_with_its_defaults_shows_its_ports_feedthrough_and_paramet
     main(["blocks"])
     out = capsys.readouterr().out
     relay = out.split("\nRelay: ")[1].split("\n\n")[0]
-    assert "(hybrid (events); ports as built with the default arguments)" in relay
+    assert "(hybrid (events); Python only; ports as built with the default arguments)" in relay
+    noise = out.split("\nUniformNoise: ")[1].split("\n\n")[0]
+    assert "(discrete (Ts = 0.01 s); equations: fuses into C, exports as an FMU; ports as built" in noise
+    assert (entry("Gain").equations, entry("TransportDelay").equations, entry("StateSpace").equations) == (True, False, None)
     assert "out y[1] -  no direct feedthrough" in relay and "on_point = 0.5 -, any" in relay
     pid = entry("PID")
     assert pid.source == "instance" and ("out", "u", 1, None, "depends on r, y", "command (limited)") in pid.ports
