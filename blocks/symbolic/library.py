@@ -20,6 +20,7 @@ import sympy as sp
 
 from ..units import element_units
 from .block import SymbolicBlock
+from .elements import element_parameters, element_values
 from .exact import grouped, quotient
 from .plant import Constraint, Input, Output, State, SymbolicParameter, SymbolicPlant
 
@@ -37,7 +38,7 @@ def _constant_model(n: int, unit) -> SymbolicPlant:
 
 
 def constant(n: int, unit, value) -> SymbolicBlock:
-    return SymbolicBlock(_constant_model(n, unit), **{f"c{i}": v for i, v in enumerate(value)})
+    return SymbolicBlock(_constant_model(n, unit), **element_values(c=value))
 
 
 @cache
@@ -99,10 +100,9 @@ def elementwise(kind: str, n: int, **values) -> SymbolicBlock | None:
 
 @cache
 def _saturation_model(n: int) -> SymbolicPlant:
-    u, lower, upper = sp.symbols(f"u0:{n}"), sp.symbols(f"lower0:{n}"), sp.symbols(f"upper0:{n}")
-    params = [SymbolicParameter(s, default, description=f"{name}[{i + 1}]")
-              for name, symbols, default in (("lower", lower, -1.0), ("upper", upper, 1.0))
-              for i, s in enumerate(symbols)]
+    u = sp.symbols(f"u0:{n}")
+    (lower, low_params), (upper, up_params) = element_parameters("lower", n, -1.0), element_parameters("upper", n, 1.0)
+    params = low_params + up_params
     return SymbolicPlant("Saturation", "y = min(max(u, lower), upper)", inputs=[Input("u", list(u))],
                          parameters=params, constraints=[Constraint(a <= b, f"{a} must not exceed {b}")
                                                          for a, b in zip(lower, upper)],
@@ -110,20 +110,19 @@ def _saturation_model(n: int) -> SymbolicPlant:
 
 
 def saturation(lower, upper) -> SymbolicBlock:
-    values = {f"lower{i}": v for i, v in enumerate(lower)} | {f"upper{i}": v for i, v in enumerate(upper)}
-    return SymbolicBlock(_saturation_model(len(lower)), **values)
+    return SymbolicBlock(_saturation_model(len(lower)), **element_values(lower=lower, upper=upper))
 
 
 @cache
 def _offset_model(n: int) -> SymbolicPlant:
-    u, b = sp.symbols(f"u0:{n}"), sp.symbols(f"b0:{n}")
+    u, (b, params) = sp.symbols(f"u0:{n}"), element_parameters("b", n, 0.0)
     return SymbolicPlant("Offset", "y = u + b", inputs=[Input("u", list(u), description="signal")],
-                         parameters=[SymbolicParameter(s, 0.0, description=f"b[{i + 1}]") for i, s in enumerate(b)],
+                         parameters=params,
                          outputs=[Output("y", [ui + bi for ui, bi in zip(u, b)], description="u + b")])
 
 
 def offset(b) -> SymbolicBlock:
-    return SymbolicBlock(_offset_model(len(b)), **{f"b{i}": v for i, v in enumerate(b)})
+    return SymbolicBlock(_offset_model(len(b)), **element_values(b=b))
 
 
 @cache

@@ -12,6 +12,7 @@ import sympy as sp
 
 from ..units import element_units
 from .block import SymbolicBlock
+from .elements import element_parameters, element_values
 from .exact import grouped, quotient
 from .plant import Constraint, Output, SymbolicParameter, SymbolicPlant
 
@@ -54,19 +55,16 @@ def sine(unit, amplitude, omega, phase, bias) -> SymbolicBlock:
 @cache
 def _step_model(n: int, unit) -> SymbolicPlant:
     t_step, units = sp.Symbol("t_step"), element_units(unit, n)
-    before, after = sp.symbols(f"before0:{n}"), sp.symbols(f"after0:{n}")
-    params = [SymbolicParameter(t_step, 0.0, "s", description="step time")]
-    for name, symbols, default in (("before", before, 0.0), ("after", after, 1.0)):
-        params += [SymbolicParameter(s, default, u, description=f"{name}[{i + 1}]")
-                   for i, (s, u) in enumerate(zip(symbols, units))]
+    (before, before_params), (after, after_params) = element_parameters("before", n, 0.0, units), \
+        element_parameters("after", n, 1.0, units)
+    params = [SymbolicParameter(t_step, 0.0, "s", description="step time")] + before_params + after_params
     y = [sp.Piecewise((a, T >= t_step), (b, True)) for a, b in zip(after, before)]
     return SymbolicPlant("Step", "y = before for t < t_step, after from t_step on", parameters=params, time=T,
                          outputs=[Output("y", y, unit=units, description="step")])
 
 
 def step(n: int, unit, t_step, before, after) -> SymbolicBlock:
-    values = {f"before{i}": v for i, v in enumerate(before)} | {f"after{i}": v for i, v in enumerate(after)}
-    return SymbolicBlock(_step_model(n, unit), t_step=t_step, **values)
+    return SymbolicBlock(_step_model(n, unit), t_step=t_step, **element_values(before=before, after=after))
 
 
 @cache

@@ -326,9 +326,11 @@ class FusedSource:
             runs_c += [f"void run{run.index}{_SIGNATURE}",
                        "{", "    const long k = -1, major = 0; (void)k; (void)major;", *body, "}", ""]
         runs_c += [f"void derivatives{_SIGNATURE}", "{", *derivs, "}", ""]
-        nodes = [comp[0] for comp, _ in self.components if comp[0] in code]
-        sources = [line for node in nodes if self._time_only(node) for line in code[node]]
-        every = [line for node in nodes if not self._time_only(node) for line in code[node]] + derivs
+        sources, every = [], []  # the t-only nodes' lines, hoisted; the others' in order
+        for comp, _ in self.components:
+            if comp[0] in code:
+                (sources if self._time_only(comp[0]) else every).extend(code[comp[0]])
+        every += derivs
         template = files(__package__) / "templates" / "fused.c"
         support = c_support(name for form in self.forms.values() for name in _support(form.model))
         return render("fused.c", template.read_text(encoding="utf-8"), SUPPORT=support, NX=str(max(self.c.n_states, 1)),
