@@ -8,8 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-try:  # optional: formats floats (shortest round-trip digits, as repr) many times faster
-    import orjson
+try:  # a dependency (pyproject.toml): formats floats (repr's digits) many times faster; without it
+    import orjson  # (a bare checkout) the same bytes come from repr alone
 except ImportError:
     orjson = None
 
