@@ -18,6 +18,7 @@ import sympy as sp
 from sympy.printing.c import C99CodePrinter
 
 from .random import pcg64_uniform
+from .statement_cache import cached, fingerprint
 
 __all__ = ["c_statements", "c_expression", "c_support", "needed_support", "render"]
 
@@ -51,8 +52,14 @@ def c_statements(exprs: Sequence[sp.Expr], target: str | Sequence[str], skip_zer
     destinations), common sub-expressions hoisted into locals ``<prefix>0, <prefix>1, ...``; ``rename``
     maps symbols to what the C reads (``x[0]``...), applied after the hoisting, to the small pieces (a
     composed model's expressions share subtrees that a substitution over the whole would walk again
-    and again)."""
+    and again). The lines are kept on disk (:mod:`.statement_cache`): a later process reads them."""
     places = [f"{target}[{k}]" for k in range(len(exprs))] if isinstance(target, str) else list(target)
+    renamed = sorted(zip(fingerprint(list(rename)), fingerprint(list(rename.values())))) if rename else []
+    return cached(exprs, (places, skip_zeros, prefix, indent, renamed),
+                  lambda: _statements(exprs, places, skip_zeros, prefix, indent, rename))
+
+
+def _statements(exprs, places, skip_zeros, prefix, indent, rename) -> list[str]:
     indexed = [(k, e) for k, e in enumerate(exprs) if not (skip_zeros and e == 0)]
     replacements, reduced = sp.cse([e for _, e in indexed], symbols=sp.numbered_symbols(prefix))
     if rename:

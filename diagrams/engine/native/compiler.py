@@ -21,6 +21,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from blocks.symbolic.disk_cache import cache_dir, write_atomically
+
 __all__ = ["CompilerMissing", "BuildFailed", "find_compiler", "build_library", "FLAGS"]
 
 #: IEEE arithmetic as Python's: no fast-math, no contraction into FMA (bit-equal results). -O1, not -O2:
@@ -73,14 +75,6 @@ def _find_compiler() -> list[str]:
     raise CompilerMissing("no C compiler found ($DIAGRAMS_CC, $CC, cc, gcc, clang)")
 
 
-def cache_dir() -> Path:
-    root = os.environ.get("DIAGRAMS_CACHE") or os.path.join(os.path.expanduser("~"), ".cache", "formation-cosim",
-                                                            "native")
-    path = Path(root)
-    path.mkdir(parents=True, exist_ok=True)
-    return path
-
-
 def build_library(source: str) -> tuple[ctypes.CDLL, float, bool]:
     """``(library, seconds, built)``: the shared library of ``source``, built (``built`` True, the
     compile time in seconds) or taken from the cache (``built`` False, the load time)."""
@@ -102,9 +96,7 @@ def build_library(source: str) -> tuple[ctypes.CDLL, float, bool]:
             if run.returncode != 0:
                 tail = "\n".join(run.stdout.strip().splitlines()[-30:])
                 raise BuildFailed(f"the C compiler ({cmd[0]}) refused the fused code (exit {run.returncode}):\n{tail}")
-            partial = target.with_suffix(f".{os.getpid()}.tmp")
-            shutil.copyfile(so_file, partial)
-            os.replace(partial, target)  # atomic: parallel sweeps may build the same library
+            write_atomically(target, so_file.read_bytes())  # parallel sweeps may build the same library
     lib = ctypes.CDLL(str(target))
     _LOADED[key] = lib
     return lib, time.perf_counter() - start, built

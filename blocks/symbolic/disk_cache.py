@@ -1,0 +1,27 @@
+"""Where the project keeps what it derives once per machine: ``$DIAGRAMS_CACHE`` if set, else
+``~/.cache/formation-cosim/native`` (the fused diagrams' shared libraries, and below it the C
+statements of the models' expressions), and how a file is put there: written whole or not at all."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+__all__ = ["cache_dir", "write_atomically"]
+
+
+def cache_dir(sub: str | None = None) -> Path:
+    """The cache folder (``sub`` a folder inside it), created if missing."""
+    root = os.environ.get("DIAGRAMS_CACHE") or os.path.join(os.path.expanduser("~"), ".cache", "formation-cosim",
+                                                            "native")
+    path = Path(root) / sub if sub else Path(root)
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def write_atomically(target: Path, data: bytes) -> None:
+    """``target`` holds ``data`` or what it held before, never a part: written beside it, then
+    renamed (processes running at once may write the same file)."""
+    partial = target.with_name(f"{target.name}.{os.getpid()}.tmp")
+    partial.write_bytes(data)
+    os.replace(partial, target)
