@@ -6,6 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .line_thinning import thin_lines
+
 __all__ = ["figure", "plot_signals", "draw_robot", "save", "plot_loop"]
 
 
@@ -53,8 +55,10 @@ def save(fig, path, dpi: int = 110) -> Path:
     The axes' legends are left out of the layout where they lie inside their axes (a "best" place
     does, if the legend fits), as they then do not change it; their place, searched once (at the
     PNG's dpi, where the drawing would search it again), is kept for the drawing. The PNG is the
-    one ``tight_layout(); savefig(path, dpi=dpi)`` writes."""
+    one ``tight_layout(); savefig(path, dpi=dpi)`` writes, long time series drawn from their M4
+    samples (:mod:`.line_thinning`: the same pixels, a third of the drawing time)."""
     path = Path(path)
+    thin_lines(fig, dpi)
     legends = [(ax, ax.get_legend()) for ax in fig.axes if ax.get_legend() is not None]
     legends = [(ax, leg) for ax, leg in legends if leg.get_in_layout()]
     for _, leg in legends:
