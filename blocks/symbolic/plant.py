@@ -684,10 +684,11 @@ class SymbolicPlant:
             out.append(number)
         substitution = dict(zip(self.parameter_symbols, out))
         for c in self.constraints:
-            holds = c.condition.xreplace({s: sp.Float(v, 17) for s, v in substitution.items()})
+            read = c.condition.free_symbols
+            used = [s for s in self.parameter_symbols if s in read]  # a constraint reads a few of them
+            holds = c.condition.xreplace({s: sp.Float(substitution[s], 17) for s in used})
             if holds is not sp.true:
-                used = ", ".join(f"{s.name}={substitution[s]!r}" for s in self.parameter_symbols
-                                 if s in c.condition.free_symbols)
+                used = ", ".join(f"{s.name}={substitution[s]!r}" for s in used)
                 raise ValueError(f"plant '{self.name}': parameters violate {c.text} ({used}): {c.message}")
         return tuple(out)
 
