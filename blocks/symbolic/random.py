@@ -12,7 +12,20 @@ from __future__ import annotations
 import numpy as np
 import sympy as sp
 
-__all__ = ["pcg64_uniform", "uniform_draw"]
+__all__ = ["pcg64_uniform", "uniform_draw", "jump_table", "MULTIPLIER"]
+
+#: PCG64's LCG multiplier M (numpy's PCG_DEFAULT_MULTIPLIER_128): the state steps as s -> M s + inc mod 2^128.
+MULTIPLIER = (2549297995355413924 << 64) + 4865540595714422341
+
+
+def jump_table(n: int = 64) -> list[tuple[int, int]]:
+    """``(M_i, C_i)`` for ``i < n``: ``M_i = M^(2^i)`` and ``C_i = 1 + M + ... + M^(2^i - 1)`` mod 2^128,
+    the constants of the jump-ahead in ``templates/pcg64.c`` (``s_n = M^n s_0 + (1 + ... + M^(n-1)) inc``)."""
+    mask, table, m, c = (1 << 128) - 1, [], MULTIPLIER, 1
+    for _ in range(n):
+        table.append((m, c))
+        m, c = m * m & mask, (m + 1) * c & mask
+    return table
 
 
 def uniform_draw(seed, n) -> float:

@@ -1,6 +1,8 @@
 """``pcg64_uniform``: numpy's PCG64 draws by index, the same bits in Python and in C."""
 
 import ctypes
+import re
+from importlib.resources import files
 
 import numpy as np
 import pytest
@@ -8,7 +10,7 @@ import sympy as sp
 from hypothesis import given, settings, strategies as st
 
 from blocks.symbolic.ccode import c_expression, c_support, needed_support
-from blocks.symbolic.random import pcg64_uniform, uniform_draw
+from blocks.symbolic.random import MULTIPLIER, jump_table, pcg64_uniform, uniform_draw
 from diagrams.engine.native.compiler import build_library, find_compiler
 
 seed, n = sp.symbols("seed n")
@@ -39,13 +41,15 @@ def test_support_is_given_only_where_called():
     assert c_expression(pcg64_uniform(seed, 3 * n)) == "pcg64_uniform(seed, 3*n)"
 
 
-@pytest.fixture(scope="module")
-def c_draw():
+@pytest.fixture(scope="module", params=["native", "portable"])
+def c_draw(request):
+    """The C function with the compiler's 128-bit integers (where it has them) and with two 64-bit halves."""
     try:
         find_compiler()
     except Exception as e:  # noqa: BLE001 - the reason is the message
         pytest.skip(f"no C compiler: {e}")
-    source = c_support(["pcg64.c"]) + "double draw(double s, double n) { return pcg64_uniform(s, n); }\n"
+    source = (("#define PCG64_PORTABLE\n" if request.param == "portable" else "") + c_support(["pcg64.c"])
+              + "double draw(double s, double n) { return pcg64_uniform(s, n); }\n")
     lib = build_library(source)[0]
     lib.draw.restype, lib.draw.argtypes = ctypes.c_double, [ctypes.c_double, ctypes.c_double]
     return lib.draw
@@ -67,3 +71,17 @@ def test_c_has_numpys_bits(c_draw, s, k):
 def test_c_takes_integer_parts_and_negative_as_zero(c_draw):
     assert c_draw(3.7, 5.9) == uniform_draw(3, 5)
     assert c_draw(-2.0, -4.0) == uniform_draw(0, 0) == uniform_draw(-2, -4)
+
+
+def test_the_c_jump_table_is_the_powers_of_the_multiplier():
+    text = (files("blocks.symbolic") / "templates" / "pcg64.c").read_text()
+    table = text[text.index("PCG64_JUMP[64][2] = {"):text.index("};", text.index("PCG64_JUMP[64][2]"))]
+    words = [int(w) for w in re.findall(r"(\d+)u", table)]
+    entries = [((words[i] << 64) + words[i + 1], (words[i + 2] << 64) + words[i + 3]) for i in range(0, len(words), 4)]
+    assert entries == jump_table(64)
+    mask, m, c = (1 << 128) - 1, MULTIPLIER, 0  # C_i is the sum of the first 2^i powers: check a few by summing
+    for k in range(1, 2 ** 6 + 1):
+        c = (c + pow(MULTIPLIER, k - 1, 1 << 128)) & mask
+        if k & (k - 1) == 0:
+            i = k.bit_length() - 1
+            assert entries[i] == (pow(m, k, 1 << 128), c)
