@@ -5,6 +5,7 @@ statements of the models' expressions), and how a file is put there: written who
 from __future__ import annotations
 
 import os
+import tempfile
 from pathlib import Path
 
 __all__ = ["cache_dir", "write_atomically"]
@@ -21,7 +22,12 @@ def cache_dir(sub: str | None = None) -> Path:
 
 def write_atomically(target: Path, data: bytes) -> None:
     """``target`` holds ``data`` or what it held before, never a part: written beside it, then
-    renamed (processes running at once may write the same file)."""
-    partial = target.with_name(f"{target.name}.{os.getpid()}.tmp")
-    partial.write_bytes(data)
-    os.replace(partial, target)
+    renamed (processes and threads running at once may write the same file)."""
+    fd, partial = tempfile.mkstemp(dir=target.parent, prefix=f"{target.name}.", suffix=".tmp")  # its own, per call
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+        os.replace(partial, target)
+    except BaseException:
+        os.unlink(partial)
+        raise

@@ -86,3 +86,13 @@ def test_write_atomically_leaves_no_partial_file(tmp_path):
     write_atomically(target, b"one")
     write_atomically(target, b"two")
     assert target.read_bytes() == b"two" and [p.name for p in tmp_path.iterdir()] == ["f.bin"]
+
+
+def test_write_atomically_from_threads_at_once(tmp_path):
+    """Threads writing one file at once (FMUs exported in parallel derive the same statements)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    target = tmp_path / "f.bin"
+    with ThreadPoolExecutor(8) as pool:
+        list(pool.map(lambda k: write_atomically(target, bytes([k % 7]) * 100000), range(64)))
+    assert len(set(target.read_bytes())) == 1 and [p.name for p in tmp_path.iterdir()] == ["f.bin"]
