@@ -3,7 +3,8 @@ the fixed-step loop of a wholly fused diagram.
 
 The buffers are numpy arrays whose addresses are passed once: ``X`` (continuous states), ``P``
 (parameter values, read from the blocks when a run starts: a sweep changes values, not code),
-``S`` (every signal), ``DX`` (derivatives).
+``S`` (every signal), ``DX`` (derivatives); a run and ``derivatives`` take the address of a table of
+those four addresses (``args``), the loop functions the addresses themselves.
 """
 
 from __future__ import annotations
@@ -19,15 +20,18 @@ from .source import FusedSource
 __all__ = ["FusedProgram"]
 
 _D = ctypes.c_double
-_PD = ctypes.POINTER(ctypes.c_double)
 _L = ctypes.c_long
 _VP = ctypes.c_void_p
+#: A ``double *``, passed as the array's address (an int): a run's ctypes call took 2.3-2.7 us with four
+#: ``POINTER(c_double)`` objects as arguments, 1.1 us with four addresses, about 0.4-0.6 us with the one
+#: address of a table of them (``call_run<r>``, :mod:`.source`) (the same run, 200 000 calls).
+_PD = _VP
 _LONGS = np.dtype(f"i{ctypes.sizeof(_L)}")  # a C long array
 
 
-def _ptr(a: np.ndarray):
-    """A ``double *`` to ``a``'s data (keeping ``a`` alive)."""
-    return ctypes.pointer(_D.from_buffer(a))
+def _ptr(a: np.ndarray) -> int:
+    """The address of ``a``'s data (the program keeps ``a`` alive)."""
+    return a.ctypes.data
 
 
 class _Functions:
@@ -37,11 +41,11 @@ class _Functions:
     def __init__(self, lib, n_runs: int):
         self.lib, self.runs = lib, []
         for i in range(n_runs):
-            fn = getattr(lib, f"run{i}")
-            fn.argtypes, fn.restype = [_D, _PD, _PD, _PD, _PD], None
+            fn = getattr(lib, f"call_run{i}")
+            fn.argtypes, fn.restype = [_D, _VP], None
             self.runs.append(fn)
-        self.derivatives = lib.derivatives
-        self.derivatives.argtypes, self.derivatives.restype = [_D, _PD, _PD, _PD, _PD], None
+        self.derivatives = lib.call_derivatives
+        self.derivatives.argtypes, self.derivatives.restype = [_D, _VP], None
         self.eval = lib.fused_eval
         self.eval.argtypes, self.eval.restype = [_D, _PD, _PD, _PD, _PD, _PD, _L, ctypes.c_int], None
         self.steps = lib.fused_steps
@@ -79,7 +83,9 @@ class FusedProgram:
         self.XD = np.zeros(max(source.n_dstates, 1))
         self.S = np.zeros(max(self.source.n_signals, 1))
         self.P = np.array(self.source.params or [0.0], dtype=float)
-        self.args = (_ptr(self.X), _ptr(self.P), _ptr(self.S), _ptr(self.DX))
+        self.addresses = (_ptr(self.X), _ptr(self.P), _ptr(self.S), _ptr(self.DX))
+        self._table = (_VP * 4)(*self.addresses)
+        self.args = (ctypes.addressof(self._table),)  # a run's and ``derivatives``' arguments after t
         fns = _functions(self.lib, len(source.runs))
         self.run_functions = fns.runs
         self.derivatives = fns.derivatives
@@ -119,7 +125,7 @@ class FusedProgram:
         """Every signal at ``(t, x)`` into ``S`` (the derivatives into ``DX``), the sampled blocks
         recomputed if ``k`` is one of their hits."""
         self.X[:len(x)] = x
-        X, P, S, DX = self.args
+        X, P, S, DX = self.addresses
         self._eval(t, X, self._xd, P, S, DX, k, 1)
 
     def log_buffers(self, n_rows: int, keep=None) -> "LogBuffers":
@@ -146,7 +152,7 @@ class FusedProgram:
         from row ``row0`` on; returns ``(rows, failed_at)`` (``failed_at`` = the point whose state is
         non-finite, or -1)."""
         fail = _L(-1)
-        X, P, S, _ = self.args
+        X, P, S, _ = self.addresses
         rows = self._steps(t0, dt, k_from, k_to, every, int(rk4), X, self._xd, P, S, log.time_address, row0,
                            *log.args, ctypes.byref(fail))
         return int(rows), int(fail.value)
@@ -154,12 +160,12 @@ class FusedProgram:
     def log_point(self, log: "LogBuffers", row: int, t: float) -> None:
         """The signals in ``S`` as row ``row`` of ``log``, at ``t``."""
         log.time[row] = t
-        self._log(row, self.args[2], *log.args)
+        self._log(row, self.addresses[2], *log.args)
 
     def one_step(self, t, k, h, t4, rk4) -> bool:
         """One step of ``h`` from point ``k`` at ``t`` (its discrete updates first, the last stage at
         ``t4``); True if the state stays finite."""
-        X, P, S, _ = self.args
+        X, P, S, _ = self.addresses
         return self._step(t, k, h, t4, int(rk4), X, self._xd, P, S) == 0
 
 

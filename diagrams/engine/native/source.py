@@ -49,9 +49,41 @@ def fusable_forms(compiled) -> dict:
     return forms
 
 
+def stage_blocks(compiled) -> set:
+    """The blocks a solver stage evaluates, as :mod:`diagrams.engine.codegen`'s ``stage`` picks them
+    (before it adds the rest of their runs): the continuous blocks and the non-sampled blocks upstream
+    of them (a sampled block is held between its hits: what feeds it only is read at its hits)."""
+    c = compiled
+    continuous = [b for b, blk in c.blocks.items() if blk.n_states]
+    needed, todo = set(continuous), [c.connections[(b, p.name)][0] for b in continuous for p in c.blocks[b].inputs]
+    while todo:
+        b = todo.pop()
+        if b in needed or b in c.timing:
+            continue
+        needed.add(b)
+        todo.extend(c.connections[(b, p.name)][0] for p in c.blocks[b].inputs)
+    return needed
+
+
+def python_outputs(compiled, forms: dict) -> set:
+    """The fused blocks whose outputs Python gives: a continuous block whose one output is its state
+    vector (``s = x[a:b]`` in Python, no call) and that no fused block evaluated in a run reads. Its
+    derivatives stay fused; out of the runs, it does not draw a run into the stages."""
+    c, found = compiled, set()
+    for b in forms:
+        blk = c.blocks[b]
+        if blk.n_states and blk.outputs_are_states and len(blk.outputs) == 1 and b not in c.pre:
+            readers = {db for (db, _), (sb, _) in c.connections.items() if sb == b}
+            if not any(r in forms and r not in c.timing for r in readers):
+                found.add(b)
+    return found
+
+
 def cluster(compiled, forms: dict) -> list:
     """``compiled.components`` reordered, still in feedthrough order, so that the fused nodes come
-    together in as few runs as possible: Python nodes are taken as soon as they are ready."""
+    together in as few runs as possible and a solver stage calls as few as possible: Python nodes are
+    taken as soon as they are ready, then the fused nodes only a major pass needs (those feeding
+    sampled blocks only), then the fused nodes a stage needs (:func:`stage_blocks`)."""
     comps = compiled.components
     where = {node: i for i, (comp, _) in enumerate(comps) for node in comp}
     succ = {i: set() for i in range(len(comps))}
@@ -63,17 +95,18 @@ def cluster(compiled, forms: dict) -> list:
     for i in succ:
         for j in succ[i]:
             indegree[j] += 1
+    stage, python = stage_blocks(compiled), python_outputs(compiled, forms)
 
-    def fused(i):
+    def rank(i):
         comp, loop = comps[i]
-        node = comp[0]
-        b = block_of(node)
-        return not loop and b in forms and b not in compiled.timing  # sampled ones are never in a run
+        b = block_of(comp[0])
+        if loop or b not in forms or b in compiled.timing or b in python:  # sampled ones are never in a run
+            return 0
+        return 2 if b in stage else 1
 
     ready, order = [i for i in succ if indegree[i] == 0], []
     while ready:
-        python = [i for i in ready if not fused(i)]
-        i = min(python or ready)  # Python first; otherwise the original order
+        i = min(ready, key=lambda i: (rank(i), i))  # by rank; in a rank, the original order
         ready.remove(i)
         order.append(i)
         for j in succ[i]:
@@ -85,6 +118,10 @@ def cluster(compiled, forms: dict) -> list:
 
 #: The parameters of a run function and of ``derivatives`` (the arrays never overlap).
 _SIGNATURE = "(double t, const double *restrict X, const double *restrict P, double *restrict S, double *restrict DX)"
+
+#: What Python calls: ``call_<function>(t, A)``, ``A`` the table of the four arrays' addresses (X, P, S,
+#: DX). A ctypes call costs about 0.15 us per argument: two arguments, where five took twice as long.
+_ENTRY = "void call_{name}(double t, double *const *A) {{ {name}(t, A[0], A[1], A[2], A[3]); }}"
 
 #: How many C texts :class:`FusedSource` keeps, by :meth:`FusedSource.structure`: a diagram of the same
 #: structure compiled again (a sweep, a repeated run) reuses its text without any sympy work.
@@ -160,8 +197,10 @@ class FusedSource:
                 self.discrete_offset[b] = n
                 n += form.n_dstates
         self.n_dstates = n
+        self.python = python_outputs(compiled, forms)
         self.runs = self._runs()
-        self.folded = self._fold()
+        self.fold_run = self._fold()  # the run that computes the fused derivatives too, or None
+        self.folded = self.fold_run is not None
         self.whole = set(forms) == set(compiled.blocks)  # then the stepping loop may run in C
         key = self.structure()
         self.text = _TEXTS.pop(key, None) or self._text()
@@ -180,14 +219,15 @@ class FusedSource:
                        tuple(c.connections[(b, p.name)] for p in c.blocks[b].inputs))
                       for b, form in self.forms.items()),
                 tuple((s.block, s.port, s.size) for s in c.signals), c.n_states,
-                tuple((b, tuple(ports)) for b, ports in c.pre.items()), self.folded, self.whole)
+                tuple((b, tuple(ports)) for b, ports in c.pre.items()),
+                None if self.fold_run is None else self.fold_run.index, self.whole)
 
     def _runs(self) -> list[Run]:
         runs, current = [], None
         for comp, loop in self.components:
             node = comp[0]
             b = block_of(node)
-            if loop or b not in self.forms or b in self.c.timing:
+            if loop or b not in self.forms or b in self.c.timing or b in self.python:
                 current = None
                 continue
             if current is None:
@@ -210,18 +250,23 @@ class FusedSource:
                         run.ext.append(src)
         return runs
 
-    def _fold(self) -> bool:
-        """Can the last run compute the fused derivatives too (one C call less per stage)? Yes if
-        every Python signal they read is computed before that run starts; then it reads them."""
+    def _fold(self) -> "Run | None":
+        """The run that can compute the fused derivatives too (one C call less per stage): the last
+        run a solver stage calls (one with a block of :func:`stage_blocks`; a run only a major pass
+        calls would leave the stages' derivatives stale), if every Python signal the derivatives read
+        is computed before that run starts; then it reads them."""
         if not self.runs or not any(f.n_states for f in self.forms.values()):
-            return False
-        last = self.runs[-1]
+            return None
+        stage = stage_blocks(self.c)
+        last = next((run for run in reversed(self.runs) if run.blocks & stage), None)
+        if last is None:
+            return None
         nodes = [comp[0] for comp, _ in self.components]
         before = {block_of(n) for n in nodes[:nodes.index(last.nodes[0])]}
         if not all(sig[0] in before for sig in self.derivative_ext):
-            return False
+            return None
         last.ext += [sig for sig in self.derivative_ext if sig not in last.ext]
-        return True
+        return last
 
     @property
     def derivative_ext(self) -> list:
@@ -321,11 +366,12 @@ class FusedSource:
             k += 1
         for run in self.runs:
             body = [line for node in run.nodes for line in code[node]]
-            if self.folded and run is self.runs[-1]:
+            if run is self.fold_run:
                 body += derivs
-            runs_c += [f"void run{run.index}{_SIGNATURE}",
-                       "{", "    const long k = -1, major = 0; (void)k; (void)major;", *body, "}", ""]
-        runs_c += [f"void derivatives{_SIGNATURE}", "{", *derivs, "}", ""]
+            runs_c += [f"static void run{run.index}{_SIGNATURE}",
+                       "{", "    const long k = -1, major = 0; (void)k; (void)major;", *body, "}",
+                       _ENTRY.format(name=f"run{run.index}"), ""]
+        runs_c += [f"static void derivatives{_SIGNATURE}", "{", *derivs, "}", _ENTRY.format(name="derivatives"), ""]
         sources, every = [], []  # the t-only nodes' lines, hoisted; the others' in order
         for comp, _ in self.components:
             if comp[0] in code:

@@ -231,3 +231,91 @@ def test_time_only_blocks_are_computed_once_per_distinct_time_to_the_same_bits()
     same(simulate(tracking_diagram(Circle(radius=1.0, omega=1.0)), 1.2345, 1e-3, backend="python", progress=lambda t, t_end: seen.append(t)),
          simulate(compiled[1.0], 1.2345, 1e-3, progress=lambda t, t_end: None))
     assert len(seen) > 1
+
+
+class PyHeading(Block):
+    """A sampled Python law (no equations) steering a unicycle to a reference pose: it reads its inputs
+    at its hits only, its command is held in between."""
+    inputs = (Port("q_ref", 3), Port("q", 3))
+    outputs = (Port("U", 2),)
+    sample_time = 0.01
+
+    def compute_outputs(self, t, xd, u):
+        (xr, yr, _), (x_, y_, th) = u
+        return ([0.5 * math.hypot(xr - x_, yr - y_), 2.0 * math.sin(math.atan2(yr - y_, xr - x_) - th)],)
+
+
+def held_command_loop():
+    """Chapter 4's shape: ref (fused, t only) -> sampled Python law -> (+) dist (fused, t only) -> unicycle."""
+    from blocks.robots.trajectories import Circle
+    from blocks.robots.unicycle import Unicycle
+    from blocks.thesis.ch4 import KinematicDisturbance
+    d = Diagram("held command")
+    d.add("ref", Circle(radius=1.0, omega=0.5))
+    d.add("law", PyHeading())
+    d.add("dist", KinematicDisturbance(0.05, 2.0))
+    d.add("sum", Sum("++", size=2))
+    d.add("robot", Unicycle((0.5, -0.2, 0.3), d=0.0))
+    d.connect("ref.q", "law.q_ref")
+    d.connect("robot.q", "law.q")
+    d.connect("law.U", "sum.u1")
+    d.connect("dist.Delta", "sum.u2")
+    d.connect("sum.y", "robot.U")
+    return d
+
+
+def _function(source, name):
+    """The text of the generated function ``name`` in ``source``."""
+    text = source[source.index(f"def {name}("):]
+    return text[:text.index("\ndef ", 1)] if "\ndef " in text[1:] else text
+
+
+def test_a_run_feeding_only_a_sampled_python_block_is_not_called_in_the_solver_stages():
+    """The reference feeds only the sampled law (read at its hits): its run comes first and only the
+    major pass calls it; the stages call one run (disturbance, sum and the robot's derivatives). The
+    robot's output is its state, read by Python only: ``s = x`` in Python, outside the runs."""
+    d = held_command_loop()
+    compiled = compile_diagram(d, 1e-3, backend="c")
+    source = compiled.native.source
+    assert not source.whole and [run.blocks for run in source.runs] == [{"ref"}, {"dist", "sum"}]
+    assert source.fold_run is source.runs[1] and "robot" in compiled.native.fused
+    stage = _function(compiled.source, "stage")
+    assert "RUN1(" in stage and "RUN0(" not in stage and "DERIVATIVES_" not in stage
+    assert "RUN0(" in _function(compiled.source, "major")
+    for solver in ("rk4", "RK45"):
+        same(simulate(d, 1.5, 1e-3, solver=solver, backend="python"), simulate(compiled, 1.5, 1e-3, solver=solver),
+             rel=0.0 if solver == "rk4" else 1e-12)
+
+
+class PyHold(Block):
+    """A sampled Python block: its input held (no equations)."""
+    inputs = (Port("u"),)
+    outputs = (Port("y"),)
+    sample_time = 0.01
+
+    def compute_outputs(self, t, xd, u):
+        return ([u[0][0]],)
+
+
+def test_the_derivatives_are_folded_into_the_last_run_the_stages_call():
+    """The last run (g2, behind a sampled Python block) is called at major passes only: the fused
+    derivatives go into the run before it, which the stages call (folded into the last run they were
+    stale in the stages: 1e-2 off the Python backend at 2 s)."""
+    d = Diagram("a trailing run")
+    d.add("m", SymbolicBlock(oscillator()))
+    d.add("py", PyGain())
+    d.add("g1", Gain(-3.0))
+    d.add("zoh", PyHold())
+    d.add("g2", Gain(2.0))
+    d.connect("m.pos", "py.u")
+    d.connect("py.y", "g1.u")
+    d.connect("g1.y", "m.F")
+    d.connect("g1.y", "zoh.u")
+    d.connect("zoh.y", "g2.u")
+    compiled = compile_diagram(d, 1e-3, backend="c")
+    source = compiled.native.source
+    assert [run.blocks for run in source.runs] == [{"m"}, {"g1"}, {"g2"}] and source.fold_run is source.runs[1]
+    assert "RUN2(" not in _function(compiled.source, "stage")
+    for solver in ("rk4", "RK45"):
+        same(simulate(d, 2.0, 1e-3, solver=solver, backend="python"), simulate(compiled, 2.0, 1e-3, solver=solver),
+             rel=0.0 if solver == "rk4" else 1e-12)
