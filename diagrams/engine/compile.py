@@ -209,6 +209,8 @@ class Compiled:
         self.checks = firstcheck.checks(ns, list(self.blocks.values()))
         self.major, self.stage = ns["major"], ns["stage"]
         self.rk4_step = ns.get("rk4_step")
+        if self.native is not None and self.native.rk4_step is not None:
+            self.rk4_step = self.native.rk4_step  # its stages need no Python: one C call a step
         self.loop_solvers = [v for v in ns.values() if isinstance(v, LoopSolver)]
         self.probe = ns.get("probe")
         if self.cosim_blocks:

@@ -57,6 +57,9 @@ class _Functions:
         self.step = lib.fused_step
         self.step.argtypes = [_D, _L, _D, _D, ctypes.c_int, _PD, _PD, _PD, _PD]
         self.step.restype = ctypes.c_int
+        self.rk4_step = getattr(lib, "call_rk4_step", None)  # where a stage needs no Python
+        if self.rk4_step is not None:
+            self.rk4_step.argtypes, self.rk4_step.restype = [_D, _D, _L, _VP], None
 
 
 _FUNCTIONS: dict = {}  # id(library) -> its _Functions (the libraries stay loaded: compiler._LOADED)
@@ -83,14 +86,16 @@ class FusedProgram:
         self.XD = np.zeros(max(source.n_dstates, 1))
         self.S = np.zeros(max(self.source.n_signals, 1))
         self.P = np.array(self.source.params or [0.0], dtype=float)
+        self.K1 = np.zeros(n_x)  # RK4's first stage, for ``rk4_step``
         self.addresses = (_ptr(self.X), _ptr(self.P), _ptr(self.S), _ptr(self.DX))
-        self._table = (_VP * 4)(*self.addresses)
+        self._table = (_VP * 5)(*self.addresses, _ptr(self.K1))
         self.args = (ctypes.addressof(self._table),)  # a run's and ``derivatives``' arguments after t
         fns = _functions(self.lib, len(source.runs))
         self.run_functions = fns.runs
         self.derivatives = fns.derivatives
         self._eval, self._steps, self._log, self._step = fns.eval, fns.steps, fns.log, fns.step
         self._xd = _ptr(self.XD)
+        self._rk4 = fns.rk4_step if source.stage_nodes is not None else None
         self._compiled = compiled
         self._layouts: dict = {}  # keep -> the log layout (log_layout)
         index = {b: i for i, b in enumerate(compiled.blocks)}
@@ -104,6 +109,19 @@ class FusedProgram:
     @property
     def fused(self) -> list[str]:
         return list(self.forms)
+
+    @property
+    def rk4_step(self):
+        """``rk4_step(t0, dt, k, x, k1)`` of :mod:`diagrams.engine.codegen` with the three stages in one
+        C call (the same bits), where a stage needs no Python (``source.stage_nodes``); else None."""
+        return None if self._rk4 is None else self._rk4_step
+
+    def _rk4_step(self, t0, dt, k, x, k1):
+        X = self.X
+        X[:] = x
+        self.K1[:] = k1
+        self._rk4(t0, dt, k, self.args[0])
+        return X.tolist()
 
     def load_parameters(self) -> None:
         """The blocks' current parameter values into ``P``."""

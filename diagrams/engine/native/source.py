@@ -128,6 +128,9 @@ _ENTRY = "void call_{name}(double t, double *const *A) {{ {name}(t, A[0], A[1], 
 TEXT_CACHE = 32
 _TEXTS: dict = {}
 
+#: ``call_rk4_step``: a fixed RK4 step's three stages in C where they need no Python (``stage``).
+_RK4 = files(__package__) / "templates" / "rk4_step.c"
+
 _IDENT = re.compile(r"\b[A-Za-z_][A-Za-z0-9_]*\b")
 _TEMPLATES: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()  # model -> {kind: lines}
 
@@ -202,6 +205,7 @@ class FusedSource:
         self.fold_run = self._fold()  # the run that computes the fused derivatives too, or None
         self.folded = self.fold_run is not None
         self.whole = set(forms) == set(compiled.blocks)  # then the stepping loop may run in C
+        self.stage_nodes = self._stage_nodes()  # a fixed RK4 step's stages in C (``rk4_step``), or None
         key = self.structure()
         self.text = _TEXTS.pop(key, None) or self._text()
         _TEXTS[key] = self.text  # the most recent last
@@ -220,7 +224,8 @@ class FusedSource:
                       for b, form in self.forms.items()),
                 tuple((s.block, s.port, s.size) for s in c.signals), c.n_states,
                 tuple((b, tuple(ports)) for b, ports in c.pre.items()),
-                None if self.fold_run is None else self.fold_run.index, self.whole)
+                None if self.fold_run is None else self.fold_run.index, self.whole,
+                None if self.stage_nodes is None else tuple(self.stage_nodes))
 
     def _runs(self) -> list[Run]:
         runs, current = [], None
@@ -267,6 +272,19 @@ class FusedSource:
             return None
         last.ext += [sig for sig in self.derivative_ext if sig not in last.ext]
         return last
+
+    def _stage_nodes(self) -> list | None:
+        """The fused nodes a solver stage evaluates, in order, where a stage needs no Python: every
+        block of :func:`stage_blocks` fused (in a run, or one of :attr:`python` whose output no fused
+        block reads), none sampled, co-simulated or hybrid, states as a list (RK4's ``rk4_step``); the
+        sampled blocks' held outputs are in ``S`` from the major pass of the step. Else None."""
+        c = self.c
+        stage = stage_blocks(c)
+        if self.whole or not c.n_states or c.array_mode or c.cosim_blocks or c.hybrid or c.pre:
+            return None
+        if not all(b in self.in_runs or b in self.python for b in stage):
+            return None
+        return [comp[0] for comp, _ in self.components if block_of(comp[0]) in stage & self.in_runs]
 
     @property
     def derivative_ext(self) -> list:
@@ -372,6 +390,10 @@ class FusedSource:
                        "{", "    const long k = -1, major = 0; (void)k; (void)major;", *body, "}",
                        _ENTRY.format(name=f"run{run.index}"), ""]
         runs_c += [f"static void derivatives{_SIGNATURE}", "{", *derivs, "}", _ENTRY.format(name="derivatives"), ""]
+        if self.stage_nodes is not None:
+            body = [line for node in self.stage_nodes for line in code[node]] + derivs
+            runs_c += [f"static void stage{_SIGNATURE}", "{", "    const long k = -1, major = 0; (void)k; (void)major;",
+                       *body, "}", _RK4.read_text(encoding="utf-8"), ""]
         sources, every = [], []  # the t-only nodes' lines, hoisted; the others' in order
         for comp, _ in self.components:
             if comp[0] in code:

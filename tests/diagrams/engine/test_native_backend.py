@@ -287,6 +287,37 @@ def test_a_run_feeding_only_a_sampled_python_block_is_not_called_in_the_solver_s
              rel=0.0 if solver == "rk4" else 1e-12)
 
 
+def test_rk4_stages_that_need_no_python_run_in_one_c_call_to_the_same_bits():
+    """The stages of the held-command loop read fused blocks and the held command only: a fixed RK4
+    step's three stages are one C call (``call_rk4_step``), a shortened last step too, the same bits
+    as the Python backend (and as the generated Python ``rk4_step`` calling the runs)."""
+    d = held_command_loop()
+    compiled = compile_diagram(d, 1e-3, backend="c")
+    assert compiled.native.source.stage_nodes == ["dist", "sum"]
+    assert compiled.rk4_step == compiled.native.rk4_step and compiled.rk4_step != compiled.ns["rk4_step"]
+    reference = simulate(d, 1.2345, 1e-3, backend="python", log_interval=0.005)
+    same(reference, simulate(compiled, 1.2345, 1e-3, log_interval=0.005))
+    compiled.rk4_step = compiled.ns["rk4_step"]  # the stages through the runs, from Python
+    same(reference, simulate(compiled, 1.2345, 1e-3, log_interval=0.005))
+    x, k1 = [0.5, -0.2, 0.3], [0.1, -0.4, 0.7]
+    compiled.reset(0.0)
+    compiled.major(0.0, 0, x, True)  # the held command into S, as in a run
+    assert compiled.native.rk4_step(0.0, 1e-3, 3, x, k1) == compiled.ns["rk4_step"](0.0, 1e-3, 3, x, k1)
+
+
+def test_rk4_stages_with_a_python_block_in_them_stay_in_the_generated_python():
+    d = Diagram("mixed")
+    d.add("m", SymbolicBlock(oscillator()))
+    d.add("py", PyGain())
+    d.add("g", Gain(-3.0))
+    d.connect("m.pos", "py.u")
+    d.connect("py.y", "g.u")
+    d.connect("g.y", "m.F")
+    compiled = compile_diagram(d, 1e-3, backend="c")
+    assert compiled.native.source.stage_nodes is None and compiled.native.rk4_step is None
+    assert compiled.rk4_step is compiled.ns["rk4_step"]
+
+
 class PyHold(Block):
     """A sampled Python block: its input held (no equations)."""
     inputs = (Port("u"),)
