@@ -209,8 +209,10 @@ class Compiled:
         self.checks = firstcheck.checks(ns, list(self.blocks.values()))
         self.major, self.stage = ns["major"], ns["stage"]
         self.rk4_step = ns.get("rk4_step")
-        if self.native is not None and self.native.rk4_step is not None:
-            self.rk4_step = self.native.rk4_step  # its stages need no Python: one C call a step
+        if self.native is not None and self.native.stage is not None:  # a stage needs no Python: one C call
+            self.stage = self.native.stage
+            if self.rk4_step is not None:
+                self.rk4_step = self.native.rk4_step
         self.loop_solvers = [v for v in ns.values() if isinstance(v, LoopSolver)]
         self.probe = ns.get("probe")
         if self.cosim_blocks:
@@ -224,7 +226,7 @@ class Compiled:
         for b, blk in self.blocks.items():
             blk.start(t0)
         if self.native is not None:
-            self.native.load_parameters()
+            self.native.reset()
         if not self._deferred:  # else nothing is generated yet: armed when it is
             firstcheck.arm(self.ns, self.checks)
             for solver in self.loop_solvers:

@@ -58,8 +58,10 @@ class _Functions:
         self.step.argtypes = [_D, _L, _D, _D, ctypes.c_int, _PD, _PD, _PD, _PD]
         self.step.restype = ctypes.c_int
         self.rk4_step = getattr(lib, "call_rk4_step", None)  # where a stage needs no Python
+        self.stage = getattr(lib, "call_stage", None)
         if self.rk4_step is not None:
             self.rk4_step.argtypes, self.rk4_step.restype = [_D, _D, _L, _VP], None
+            self.stage.argtypes, self.stage.restype = [_D, _VP], None
 
 
 _FUNCTIONS: dict = {}  # id(library) -> its _Functions (the libraries stay loaded: compiler._LOADED)
@@ -82,11 +84,11 @@ class FusedProgram:
         self.source = source
         self.forms = forms
         n_x = max(compiled.n_states, 1)
-        self.X, self.DX = np.zeros(n_x), np.zeros(n_x)
+        self._x_k1 = np.zeros(2 * n_x)  # X, then RK4's first stage K1 (for ``rk4_step``): one write for both
+        self.X, self.K1, self.DX = self._x_k1[:n_x], self._x_k1[n_x:], np.zeros(n_x)
         self.XD = np.zeros(max(source.n_dstates, 1))
         self.S = np.zeros(max(self.source.n_signals, 1))
         self.P = np.array(self.source.params or [0.0], dtype=float)
-        self.K1 = np.zeros(n_x)  # RK4's first stage, for ``rk4_step``
         self.addresses = (_ptr(self.X), _ptr(self.P), _ptr(self.S), _ptr(self.DX))
         self._table = (_VP * 5)(*self.addresses, _ptr(self.K1))
         self.args = (ctypes.addressof(self._table),)  # a run's and ``derivatives``' arguments after t
@@ -96,6 +98,8 @@ class FusedProgram:
         self._eval, self._steps, self._log, self._step = fns.eval, fns.steps, fns.log, fns.step
         self._xd = _ptr(self.XD)
         self._rk4 = fns.rk4_step if source.stage_nodes is not None else None
+        self._stage = fns.stage if source.stage_nodes is not None else None
+        self._array_mode = compiled.array_mode
         self._compiled = compiled
         self._layouts: dict = {}  # keep -> the log layout (log_layout)
         index = {b: i for i, b in enumerate(compiled.blocks)}
@@ -116,12 +120,27 @@ class FusedProgram:
         C call (the same bits), where a stage needs no Python (``source.stage_nodes``); else None."""
         return None if self._rk4 is None else self._rk4_step
 
+    @property
+    def stage(self):
+        """``stage(t, x) -> dx`` of :mod:`diagrams.engine.codegen` in one C call (the same bits), where a
+        stage needs no Python (``source.stage_nodes``); else None."""
+        return None if self._stage is None else self._stage_call
+
+    def _stage_call(self, t, x):
+        self.X[:] = x
+        self._stage(t, self.args[0])
+        return self.DX.copy() if self._array_mode else self.DX.tolist()
+
     def _rk4_step(self, t0, dt, k, x, k1):
-        X = self.X
-        X[:] = x
-        self.K1[:] = k1
+        self._x_k1[:] = [*x, *k1]  # (the n_states floats of each)
         self._rk4(t0, dt, k, self.args[0])
-        return X.tolist()
+        return self.X.tolist()
+
+    def reset(self) -> None:
+        """A run's start: the parameters into ``P``; ``S`` zero (the sampled blocks' held outputs, as the
+        master's, until their first hit: a stage in C reads them there)."""
+        self.load_parameters()
+        self.S[:] = 0.0
 
     def load_parameters(self) -> None:
         """The blocks' current parameter values into ``P``."""

@@ -10,6 +10,9 @@ each block's outputs and derivatives. The sympy symbols of a block are mapped on
 ``templates/fused.c``: its states onto ``X`` at the block's state offset, its inputs onto the
 ``S`` entries of the signals wired to them, its parameters onto ``P`` (values passed at run
 time: a sweep over a gain does not change the source, so it does not rebuild), ``time`` onto ``t``.
+Python calls a run as ``call_run<r>(t, A)`` (``A``: the table of the arrays' addresses). A solver
+stage calls only the runs it needs (:func:`cluster`); where it needs no Python at all, a fixed RK4
+step's three stages are one C call (``call_rk4_step``, ``templates/rk4_step.c``).
 """
 
 from __future__ import annotations
@@ -276,11 +279,12 @@ class FusedSource:
     def _stage_nodes(self) -> list | None:
         """The fused nodes a solver stage evaluates, in order, where a stage needs no Python: every
         block of :func:`stage_blocks` fused (in a run, or one of :attr:`python` whose output no fused
-        block reads), none sampled, co-simulated or hybrid, states as a list (RK4's ``rk4_step``); the
-        sampled blocks' held outputs are in ``S`` from the major pass of the step. Else None."""
+        block reads), none co-simulated or hybrid; the sampled blocks' held outputs are in ``S`` from
+        the last major pass. Then a stage is one C call (``call_stage``), a fixed RK4 step's three
+        stages too (``call_rk4_step``). Else None."""
         c = self.c
         stage = stage_blocks(c)
-        if self.whole or not c.n_states or c.array_mode or c.cosim_blocks or c.hybrid or c.pre:
+        if self.whole or not c.n_states or c.cosim_blocks or c.hybrid or c.pre:
             return None
         if not all(b in self.in_runs or b in self.python for b in stage):
             return None
@@ -393,7 +397,7 @@ class FusedSource:
         if self.stage_nodes is not None:
             body = [line for node in self.stage_nodes for line in code[node]] + derivs
             runs_c += [f"static void stage{_SIGNATURE}", "{", "    const long k = -1, major = 0; (void)k; (void)major;",
-                       *body, "}", _RK4.read_text(encoding="utf-8"), ""]
+                       *body, "}", _ENTRY.format(name="stage"), _RK4.read_text(encoding="utf-8"), ""]
         sources, every = [], []  # the t-only nodes' lines, hoisted; the others' in order
         for comp, _ in self.components:
             if comp[0] in code:

@@ -303,6 +303,16 @@ def test_rk4_stages_that_need_no_python_run_in_one_c_call_to_the_same_bits():
     compiled.reset(0.0)
     compiled.major(0.0, 0, x, True)  # the held command into S, as in a run
     assert compiled.native.rk4_step(0.0, 1e-3, 3, x, k1) == compiled.ns["rk4_step"](0.0, 1e-3, 3, x, k1)
+    assert compiled.stage == compiled.native.stage and compiled.stage(0.7, x) == compiled.ns["stage"](0.7, x)
+
+
+def test_a_stage_that_needs_no_python_is_one_c_call_in_array_mode_too(monkeypatch):
+    from diagrams.engine import compile as compile_module
+    monkeypatch.setattr(compile_module, "ARRAY_MODE_STATES", 0)  # the states as a numpy array
+    d = held_command_loop()
+    compiled = compile_diagram(d, 1e-3, backend="c")
+    assert compiled.array_mode and compiled.stage == compiled.native.stage
+    same(simulate(d, 0.5, 1e-3, backend="python"), simulate(compiled, 0.5, 1e-3))
 
 
 def test_rk4_stages_with_a_python_block_in_them_stay_in_the_generated_python():
