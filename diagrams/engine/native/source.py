@@ -208,7 +208,7 @@ class FusedSource:
         self.fold_run = self._fold()  # the run that computes the fused derivatives too, or None
         self.folded = self.fold_run is not None
         self.whole = set(forms) == set(compiled.blocks)  # then the stepping loop may run in C
-        self.stage_nodes = self._stage_nodes()  # a fixed RK4 step's stages in C (``rk4_step``), or None
+        self.stage_nodes = self._stage_nodes()  # a stage in C (``call_stage``, ``call_rk4_step``), or None
         key = self.structure()
         self.text = _TEXTS.pop(key, None) or self._text()
         _TEXTS[key] = self.text  # the most recent last
