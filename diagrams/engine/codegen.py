@@ -28,6 +28,7 @@ import numpy as np
 
 from .loops import LoopSolver
 from .nodes import block_of
+from .stages import stage_blocks, upstream
 
 __all__ = ["generate", "hit_test", "END"]
 
@@ -236,15 +237,7 @@ class _Emitter:
     # -- what a stage needs ----------------------------------------------------------------------
     def upstream(self, targets):
         """Non-sampled blocks whose outputs the targets' inputs need (evaluated in a stage)."""
-        c, needed = self.c, set()
-        todo = [c.connections[(b, p.name)][0] for b in targets for p in c.blocks[b].inputs]
-        while todo:
-            b = todo.pop()
-            if b in needed or b in c.timing:
-                continue
-            needed.add(b)
-            todo.extend(c.connections[(b, p.name)][0] for p in c.blocks[b].inputs)
-        return needed
+        return upstream(self.c, targets)
 
     def held(self, needed, targets=()):
         """The held outputs of the sampled blocks that the ``needed`` blocks or ``targets`` read."""
@@ -274,8 +267,7 @@ class _Emitter:
 
     def stage_body(self):
         """A stage: everything upstream of a continuous state's inputs, and those blocks."""
-        continuous = [b for b in self.c.blocks if self.c.blocks[b].n_states]
-        needed = self.with_runs(self.upstream(continuous) | set(continuous))
+        needed = self.with_runs(stage_blocks(self.c))
         return self.held(needed) + self.body(True, needed) + self.derivatives()
 
     def rk4_step(self, stage_body):

@@ -27,6 +27,7 @@ import sympy as sp
 from blocks.symbolic.ccode import c_statements, c_support, needed_support, render
 
 from ..nodes import block_of
+from ..stages import stage_blocks
 
 __all__ = ["FusedSource", "fusable_forms"]
 
@@ -50,22 +51,6 @@ def fusable_forms(compiled) -> dict:
     if set(forms) != set(compiled.blocks):
         forms = {b: f for b, f in forms.items() if b not in compiled.timing}
     return forms
-
-
-def stage_blocks(compiled) -> set:
-    """The blocks a solver stage evaluates, as :mod:`diagrams.engine.codegen`'s ``stage`` picks them
-    (before it adds the rest of their runs): the continuous blocks and the non-sampled blocks upstream
-    of them (a sampled block is held between its hits: what feeds it only is read at its hits)."""
-    c = compiled
-    continuous = [b for b, blk in c.blocks.items() if blk.n_states]
-    needed, todo = set(continuous), [c.connections[(b, p.name)][0] for b in continuous for p in c.blocks[b].inputs]
-    while todo:
-        b = todo.pop()
-        if b in needed or b in c.timing:
-            continue
-        needed.add(b)
-        todo.extend(c.connections[(b, p.name)][0] for p in c.blocks[b].inputs)
-    return needed
 
 
 def python_outputs(compiled, forms: dict) -> set:
@@ -397,7 +382,7 @@ class FusedSource:
         if self.stage_nodes is not None:
             body = [line for node in self.stage_nodes for line in code[node]] + derivs
             runs_c += [f"static void stage{_SIGNATURE}", "{", "    const long k = -1, major = 0; (void)k; (void)major;",
-                       *body, "}", _ENTRY.format(name="stage"), _RK4.read_text(encoding="utf-8"), ""]
+                       *body, "}", _ENTRY.format(name="stage"), render("rk4_step.c", _RK4.read_text(encoding="utf-8")), ""]
         sources, every = [], []  # the t-only nodes' lines, hoisted; the others' in order
         for comp, _ in self.components:
             if comp[0] in code:

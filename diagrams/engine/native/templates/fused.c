@@ -16,8 +16,11 @@
  * Placeholders:
  *   @SUPPORT@  the C functions beyond math.h that the blocks' C calls (blocks.symbolic.ccode.c_support)
  *   @NX@, @NS@, @NXD@  sizes of X, S and XD (at least 1 each, to keep the arrays legal C)
- *   @RUNS@  the run functions: void run<r>(double t, const double *restrict X, const double *restrict P,
- *           double *restrict S, double *restrict DX)
+ *   @RUNS@  the run functions: static void run<r>(double t, const double *restrict X, const double *restrict P,
+ *           double *restrict S, double *restrict DX), and ``derivatives`` alike, each called from Python
+ *           through void call_<name>(double t, double *const *A), A the addresses {X, P, S, DX}; where a
+ *           solver stage needs no Python, ``stage`` (the nodes a stage evaluates, then the derivatives),
+ *           call_stage and call_rk4_step (templates/rk4_step.c)
  *   @SOURCES@  the statements of the nodes whose outputs depend on t alone (no states, no inputs read,
  *           not sampled: references, sources), hoisted out of @EVAL@: eval_all skips them when t is the
  *           time they were last computed at in this run (RK4's second and third stages share t + h/2,

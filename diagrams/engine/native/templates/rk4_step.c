@@ -1,7 +1,9 @@
 /* One classical RK4 step of a mixed diagram whose stages need no Python (diagrams.engine.native.source):
  * the arithmetic of the generated Python rk4_step (diagrams.engine.codegen), in its order, so the
  * same bits. A = {X, P, S, DX, K1}: X holds x on entry and the step's end state on return, K1 the
- * derivatives at (t0 + k dt, x) from the major pass; S holds the sampled blocks' held outputs. */
+ * derivatives at (t0 + k dt, x) from the major pass; S holds the sampled blocks' held outputs.
+ * Inserted verbatim after ``stage`` (blocks.symbolic.ccode.render: this comment is dropped, no placeholder).
+ * end of template notes */
 void call_rk4_step(double t0, double dt, long k, double *const *A)
 {
     double *X = A[0], *S = A[2];
