@@ -1,5 +1,5 @@
-"""Command line: ``python -m diagrams list | show NAME | run NAME --out DIR | reproduce --out DIR | draw NAME --out FILE | bench
-| sweep NAME --out DIR [--grid k=1,2] [--seeds N] | sweep-summary DIR | blocks [NAME]
+"""Command line: ``python -m diagrams list | show NAME | run NAME --out DIR | reproduce --out DIR [--jobs N]
+| draw NAME --out FILE | bench | sweep NAME --out DIR [--grid k=1,2] [--seeds N] | sweep-summary DIR | blocks [NAME]
 | export-ssp NAME --out F.ssp [--set k=v] | run-ssp F.ssp --out DIR
 | readings NAME --out DIR [--grid-size small|full] [--workers N]``.
 
@@ -56,6 +56,9 @@ def main(argv=None) -> int:
     rep.add_argument("--out", required=True, help="output folder")
     rep.add_argument("--only", action="append", default=None, metavar="NAME", help="run only these scenarios")
     _backend_option(rep)
+    rep.add_argument("--jobs", type=int, default=None, metavar="N",
+                     help="worker processes running the scenarios side by side (default: one per CPU, at most "
+                          "one per scenario; 1: one after another in this process)")
     rep.add_argument("--readings", default=None, metavar="DIR",
                      help="folder of readings sweeps (python -m diagrams readings NAME --out DIR/NAME) for the "
                           "report's 'How the readings were chosen'")
@@ -123,7 +126,13 @@ def main(argv=None) -> int:
         elif args.cmd == "reproduce":
             from .scenarios.report import reproduce
 
-            print(f"wrote {reproduce(args.out, args.only, readings_dir=args.readings, backend=args.backend)}")
+            try:
+                report = reproduce(args.out, args.only, readings_dir=args.readings, backend=args.backend,
+                                   jobs=args.jobs)
+            except KeyboardInterrupt:
+                print("interrupted; REPORT.md not written", file=sys.stderr)
+                return 130
+            print(f"wrote {report}")
         elif args.cmd == "draw":
             from .draw import check_target, draw
 
