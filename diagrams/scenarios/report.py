@@ -10,7 +10,7 @@ sound reading reproduces with the closest figures; without it, the chosen and th
 readings and the command that produces the evidence. No summary is committed: it is a
 result of the blocks' code, which changes, and a stale one would be evidence of nothing.
 
-The scenarios run side by side in ``jobs`` spawned worker processes (``--jobs N``), the longest
+The scenarios run side by side in ``jobs`` worker processes (``--jobs N``), the longest
 first (:data:`COST`); the report is assembled in name order, so its files are the same whatever
 ``jobs`` is, but for the wall times. The first failure stops the other workers and is raised here
 with its class and message; Ctrl-C ends the workers.
@@ -20,10 +20,12 @@ from __future__ import annotations
 
 import json
 import multiprocessing as mp
+import multiprocessing.forkserver as forkserver
 import os
 import pickle
 import shutil
 import signal
+import threading
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
@@ -191,8 +193,11 @@ def _portable(exc: Exception) -> Exception:
     return RuntimeError(str(exc))  # not reached: Exception(message) crosses
 
 
-def _worker_start() -> None:
-    """A worker ignores Ctrl-C: the parent stops it (the terminal sends SIGINT to both)."""
+def _worker_start(environ: dict) -> None:
+    """A worker takes the caller's environment of now (the fork server's is that of its start) and
+    ignores Ctrl-C: the parent stops it (the terminal sends SIGINT to both)."""
+    os.environ.clear()
+    os.environ.update(environ)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
@@ -225,6 +230,28 @@ def _shipped_or_pickled(name: str):
     return sc
 
 
+#: What the fork server imports once for every worker it forks: the thesis' scenarios, and what a run imports
+#: on first use (the figures' matplotlib; the C printer's sympy comes with the engine).
+PRELOAD = ("diagrams.scenarios.report", *sorted({m for n, (m, _) in INDEX.items() if n.startswith("thesis.")}),
+           "matplotlib.figure", "matplotlib.backends.backend_agg")
+
+
+def _context():
+    """'forkserver' where the platform has it (the workers are forks of a server that imported
+    :data:`PRELOAD` once), else 'spawn'."""
+    if "forkserver" not in mp.get_all_start_methods():
+        return mp.get_context("spawn")
+    ctx = mp.get_context("forkserver")
+    ctx.set_forkserver_preload(list(PRELOAD))
+    if threading.current_thread() is threading.main_thread():  # the server starts ignoring Ctrl-C (as
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)  # the workers do): no traceback of its
+        try:  # imports on a Ctrl-C
+            forkserver.ensure_running()
+        finally:
+            signal.signal(signal.SIGINT, previous)
+    return ctx
+
+
 def _stop(pool: ProcessPoolExecutor) -> None:
     """Cancel what has not started and end the running workers now (a failure or Ctrl-C)."""
     for process in list((getattr(pool, "_processes", None) or {}).values()):  # no public way before 3.14
@@ -233,11 +260,13 @@ def _stop(pool: ProcessPoolExecutor) -> None:
 
 
 def _run_parallel(todo: list[str], out: Path, backend: str, jobs: int, done) -> dict:
-    """Every scenario of ``todo`` in a pool of ``jobs`` spawned processes, longest first:
+    """Every scenario of ``todo`` in a pool of ``jobs`` worker processes, longest first:
     ``{name: _run_one's answer}``; ``done()`` after each. The first failure stops the rest and is
     raised (a worker that died: RuntimeError naming the scenarios not finished)."""
     sent = {name: _shipped_or_pickled(name) for name in todo}
-    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("spawn"), initializer=_worker_start)
+    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=_context(), initializer=_worker_start,
+                               initargs=(dict(os.environ),))
+    out = out.absolute()  # the workers' working folder is the fork server's
     runs = {}
     try:
         futures = {pool.submit(_run_in_worker, name, out, backend, sent[name]): name

@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 
 from diagrams.__main__ import main
+from diagrams.engine.native.compiler import CompilerMissing, find_compiler
 from diagrams.scenarios import registry
 from diagrams.scenarios import report as rp
 from diagrams.scenarios.report import reproduce
@@ -63,6 +64,14 @@ def registered():
         registry._REGISTRY.pop(name, None)
 
 
+def _has_compiler() -> bool:
+    try:
+        find_compiler()
+    except CompilerMissing:
+        return False
+    return True
+
+
 def _files(folder: Path) -> dict:
     """Every file's bytes, REPORT.md's without its wall-time lines."""
     out = {}
@@ -75,16 +84,24 @@ def _files(folder: Path) -> dict:
     return out
 
 
-@pytest.mark.slow  # a pool of spawned workers: seconds
-def test_two_jobs_write_the_serial_runs_files_and_the_bar_counts_each_scenario(registered, tmp_path, capsys):
+@pytest.mark.slow  # a pool of worker processes: seconds
+def test_two_jobs_write_the_serial_runs_files_and_the_bar_counts_each_scenario(registered, tmp_path, capsys,
+                                                                               monkeypatch):
+    """Both scenarios have the same C library: the two workers build it at once into an empty compile
+    cache (the build writes a temporary file and renames it), and both load it."""
     registered(_scenario("test.jobs.b"), _scenario("test.jobs.a", setpoint=2.0))
     names = ["test.jobs.b", "test.jobs.a"]
     reproduce(tmp_path / "serial", names, progress=False, jobs=1)
+    monkeypatch.setenv("DIAGRAMS_CACHE", str(tmp_path / "cache"))
     reproduce(tmp_path / "two", names, progress=True, jobs=2)
+    if _has_compiler():
+        cached = [p.suffix for p in (tmp_path / "cache").iterdir()]
+        assert cached and set(cached) == {".so"}  # no partial file left
     bar = capsys.readouterr().err
     assert "1/2" in bar and "2/2" in bar
     serial, two = _files(tmp_path / "serial"), _files(tmp_path / "two")
-    assert set(serial) == set(two) and {"index.json", "test.jobs.a/metrics.json", "test.jobs.a/position.png"} <= set(serial)
+    assert set(serial) == set(two)
+    assert {"index.json", "test.jobs.a/metrics.json", "test.jobs.a/position.png"} <= set(serial)
     assert [k for k in serial if serial[k] != two[k]] == []
     head = (tmp_path / "two" / "REPORT.md").read_text().split("## ")[0]
     assert "s in all, 2 jobs (worker processes side by side, `--jobs`)." in head
@@ -93,7 +110,7 @@ def test_two_jobs_write_the_serial_runs_files_and_the_bar_counts_each_scenario(r
     assert text.index("## test.jobs.b") < text.index("## test.jobs.a")  # the order asked for
 
 
-@pytest.mark.slow  # a pool of spawned workers: seconds
+@pytest.mark.slow  # a pool of worker processes: seconds
 @pytest.mark.parametrize("failing, message", [
     (lambda: _scenario("test.jobs.diverges", tau=1e-7), "non-finite value in signal 'plant.y'"),
     (lambda: _scenario("test.jobs.refused", build=_refuse), "refused with code 7 at the build"),
@@ -113,7 +130,7 @@ def test_a_failing_scenario_fails_with_the_serial_runs_message_and_exit_code(fai
 
 def test_an_error_that_does_not_unpickle_comes_back_as_its_nearest_class_with_its_message(monkeypatch):
     # tblib (imported with dask.distributed by other tests) makes _Refused unpickle in this process;
-    # a spawned worker has it not, as the end-to-end test above shows
+    # a worker process has it not, as the end-to-end test above shows
     crosses = rp._crosses
     monkeypatch.setattr(rp, "_crosses", lambda exc: type(exc) is not _Refused and crosses(exc))
     back = rp._portable(_Refused(7, "the build"))
@@ -122,7 +139,7 @@ def test_an_error_that_does_not_unpickle_comes_back_as_its_nearest_class_with_it
     assert rp._portable(plain) is plain
 
 
-@pytest.mark.slow  # a pool of spawned workers: seconds
+@pytest.mark.slow  # a pool of worker processes: seconds
 def test_a_worker_that_dies_fails_the_run_naming_the_unfinished_scenarios(registered, tmp_path, capsys):
     registered(_scenario("test.jobs.dies", build=_die), _scenario("test.jobs.fine"))
     argv = ["reproduce", "--out", str(tmp_path), "--only", "test.jobs.dies", "--only", "test.jobs.fine", "--jobs", "2"]
@@ -132,7 +149,7 @@ def test_a_worker_that_dies_fails_the_run_naming_the_unfinished_scenarios(regist
     assert not (tmp_path / "REPORT.md").exists()
 
 
-@pytest.mark.slow  # a pool of spawned workers: seconds
+@pytest.mark.slow  # a pool of worker processes: seconds
 def test_ctrl_c_ends_the_running_workers(registered, tmp_path):
     """The parent's KeyboardInterrupt (here raised by the progress callback once a scenario is done
     and the other has started) ends the worker still running a scenario that never ends."""
