@@ -230,8 +230,8 @@ def _shipped_or_pickled(name: str):
     return sc
 
 
-#: What the fork server imports once for every worker it forks: the thesis' scenarios, and what a run imports
-#: on first use (the figures' matplotlib; the C printer's sympy comes with the engine).
+#: What the fork server imports once for every worker it forks: the thesis' scenarios, and what a
+#: run imports on first use (the figures' matplotlib; the C printer's sympy comes with the engine).
 PRELOAD = ("diagrams.scenarios.report", *sorted({m for n, (m, _) in INDEX.items() if n.startswith("thesis.")}),
            "matplotlib.figure", "matplotlib.backends.backend_agg")
 
@@ -270,7 +270,7 @@ def _run_parallel(todo: list[str], out: Path, backend: str, jobs: int, done) -> 
     runs = {}
     try:
         futures = {pool.submit(_run_in_worker, name, out, backend, sent[name]): name
-                   for name in longest_first(todo, backend)}
+                   for name in longest_first(dict.fromkeys(todo), backend)}  # a name given twice runs once
         for future in as_completed(futures):
             try:
                 runs[futures[future]] = future.result()
