@@ -15,7 +15,7 @@ import pytest
 from diagrams.__main__ import main
 from diagrams.engine.native.compiler import CompilerMissing, find_compiler
 from diagrams.scenarios import registry
-from diagrams.scenarios import report as rp
+from diagrams.scenarios import workers as rp
 from diagrams.scenarios.report import reproduce
 
 _PID = registry.get("examples.pid_msd")
@@ -95,8 +95,8 @@ def test_two_jobs_write_the_serial_runs_files_and_the_bar_counts_each_scenario(r
     monkeypatch.setenv("DIAGRAMS_CACHE", str(tmp_path / "cache"))
     reproduce(tmp_path / "two", names, progress=True, jobs=2)
     if _has_compiler():
-        cached = [p.suffix for p in (tmp_path / "cache").iterdir()]
-        assert cached and set(cached) == {".so"}  # no partial file left
+        cached = [p.suffix for p in (tmp_path / "cache").rglob("*") if p.is_file()]
+        assert cached and set(cached) == {".so", ".json"}  # libraries, C statements; no partial file left
     bar = capsys.readouterr().err
     assert "1/2" in bar and "2/2" in bar
     serial, two = _files(tmp_path / "serial"), _files(tmp_path / "two")
@@ -164,7 +164,7 @@ def test_ctrl_c_ends_the_running_workers(registered, tmp_path):
         raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        rp._run_parallel(["test.jobs.blocks", "test.jobs.fine"], tmp_path, "auto", 2, interrupt)
+        rp.run_parallel(["test.jobs.blocks", "test.jobs.fine"], tmp_path, "auto", 2, interrupt)
     pid = int(next(marker.glob("*.pid")).stem)
     with pytest.raises(ProcessLookupError):
         os.kill(pid, 0)  # ended and reaped
