@@ -38,13 +38,16 @@ def _thinnable(line) -> bool:
 
 
 def thin_lines(fig, dpi: float) -> None:
-    """Replace the data of ``fig``'s long lines (no markers, ``x`` non-decreasing, finite) by their
+    """Replace the data of ``fig``'s long lines (no markers, real numbers, ``x`` non-decreasing, finite) by their
     M4 samples for axes of their width at ``dpi``."""
     for ax in fig.axes:
         width = ax.get_position().width * fig.get_figwidth() * dpi
         bins = max(int(2 * width), 1)
         for line in ax.get_lines():
-            x, y = np.asarray(line.get_xdata(), float), np.asarray(line.get_ydata(), float)
+            x, y = np.asarray(line.get_xdata()), np.asarray(line.get_ydata())
+            if x.dtype.kind not in "fiu" or y.dtype.kind not in "fiu":  # dates, categories, units: as given
+                continue
+            x, y = x.astype(float, copy=False), y.astype(float, copy=False)
             if len(x) <= 4 * bins or x.shape != y.shape or x.ndim != 1 or not _thinnable(line):
                 continue
             if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y)) and np.all(np.diff(x) >= 0)):

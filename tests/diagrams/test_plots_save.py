@@ -101,7 +101,7 @@ def grown(mask):
     return np.any([padded[i:i + h, j:j + w] for i in range(3) for j in range(3)], axis=0)
 
 
-def test_thinning_leaves_markers_unordered_x_non_finite_and_short_lines_alone():
+def test_thinning_leaves_markers_unordered_x_non_finite_dates_and_short_lines_alone():
     fig, axes = figure(1, 1)
     t = np.linspace(0, 1, 20000)
     y = np.sin(50 * t)
@@ -110,9 +110,13 @@ def test_thinning_leaves_markers_unordered_x_non_finite_and_short_lines_alone():
     nan[5] = np.nan
     lines = [axes[0, 0].plot(t, y, "o")[0], axes[0, 0].plot(walk, y)[0], axes[0, 0].plot(t, nan)[0],
              axes[0, 0].plot(t[:100], y[:100])[0], axes[0, 0].plot(t, y)[0]]
+    _, dated = figure(1, 1)
+    days = np.datetime64("2026-01-01") + np.arange(20000).astype("timedelta64[m]")
+    lines.append(dated[0, 0].plot(days, y)[0])
     thin_lines(fig, 110)
+    thin_lines(dated[0, 0].figure, 110)
     assert [len(line.get_xdata()) for line in lines[:4]] == [20000, 20000, 20000, 100]
-    assert len(lines[4].get_xdata()) < 20000
+    assert len(lines[4].get_xdata()) < 20000 and len(lines[5].get_xdata()) == 20000
 
 
 @settings(max_examples=80, deadline=None)
