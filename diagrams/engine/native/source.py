@@ -189,9 +189,9 @@ class FusedSource:
                 n += form.n_dstates
         self.n_dstates = n
         self.python = python_outputs(compiled, forms)
+        self.stage = stage_blocks(compiled)  # the blocks a solver stage evaluates
         self.runs = self._runs()
         self.fold_run = self._fold()  # the run that computes the fused derivatives too, or None
-        self.folded = self.fold_run is not None
         self.whole = set(forms) == set(compiled.blocks)  # then the stepping loop may run in C
         self.stage_nodes = self._stage_nodes()  # a stage in C (``call_stage``, ``call_rk4_step``), or None
         key = self.structure()
@@ -214,6 +214,11 @@ class FusedSource:
                 tuple((b, tuple(ports)) for b, ports in c.pre.items()),
                 None if self.fold_run is None else self.fold_run.index, self.whole,
                 None if self.stage_nodes is None else tuple(self.stage_nodes))
+
+    @property
+    def folded(self) -> bool:
+        """Does the last run a stage calls compute the fused derivatives too (:meth:`_fold`)?"""
+        return self.fold_run is not None
 
     def _runs(self) -> list[Run]:
         runs, current = [], None
@@ -250,8 +255,7 @@ class FusedSource:
         is computed before that run starts; then it reads them."""
         if not self.runs or not any(f.n_states for f in self.forms.values()):
             return None
-        stage = stage_blocks(self.c)
-        last = next((run for run in reversed(self.runs) if run.blocks & stage), None)
+        last = next((run for run in reversed(self.runs) if run.blocks & self.stage), None)
         if last is None:
             return None
         nodes = [comp[0] for comp, _ in self.components]
@@ -267,13 +271,13 @@ class FusedSource:
         block reads), none co-simulated or hybrid; the sampled blocks' held outputs are in ``S`` from
         the last major pass. Then a stage is one C call (``call_stage``), a fixed RK4 step's three
         stages too (``call_rk4_step``). Else None."""
-        c = self.c
-        stage = stage_blocks(c)
+        c, stage = self.c, self.stage
         if self.whole or not c.n_states or c.cosim_blocks or c.hybrid or c.pre:
             return None
         if not all(b in self.in_runs or b in self.python for b in stage):
             return None
-        return [comp[0] for comp, _ in self.components if block_of(comp[0]) in stage & self.in_runs]
+        fused = stage & self.in_runs
+        return [comp[0] for comp, _ in self.components if block_of(comp[0]) in fused]
 
     @property
     def derivative_ext(self) -> list:
