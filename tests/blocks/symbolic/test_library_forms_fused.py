@@ -11,6 +11,7 @@ import pytest
 import blocks as b
 from diagrams import Diagram, compile_diagram, simulate
 from diagrams.engine.native import find_compiler
+from tests.same_results import same
 
 try:
     find_compiler()
@@ -57,12 +58,6 @@ def sampled_diagram():
                      ("sum.y", "plant.u"), ("plant.y", "zoh.u"), ("zoh.y", "delay.u")):
         d.connect(src, dst)
     return d
-
-
-def same(r1, r2):
-    assert np.array_equal(r1.time, r2.time) and r1.names == r2.names
-    for name in r1.names:
-        assert np.array_equal(r1[name], r2[name]), name
 
 
 @pytest.mark.parametrize("build", [continuous_diagram, sampled_diagram])

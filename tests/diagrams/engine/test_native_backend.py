@@ -15,6 +15,7 @@ from diagrams.engine.backend import NativeBackendWarning
 from diagrams.engine.native import find_compiler
 from tests.example_diagrams import loop_diagram, tracking_diagram
 from tests.example_plants import oscillator, saturated_law
+from tests.same_results import same
 
 try:
     find_compiler()
@@ -22,15 +23,6 @@ except Exception as exc:  # noqa: BLE001
     pytest.skip(f"no C compiler: {exc}", allow_module_level=True)
 
 x, u = sp.symbols("x u")
-
-
-def same(r1, r2, rel=0.0):
-    assert np.array_equal(r1.time, r2.time)
-    for name in r1.names:
-        if rel == 0.0:
-            assert np.array_equal(r1[name], r2[name]), name
-        else:
-            assert np.allclose(r1[name], r2[name], rtol=rel, atol=rel), name
 
 
 @pytest.mark.parametrize("solver", ["rk4", "euler"])

@@ -10,6 +10,7 @@ from blocks.symbolic import Input, Output, State, SymbolicBlock, SymbolicParamet
 from diagrams import BlockContractError, Diagram, compile_diagram, simulate
 from diagrams.engine.native import find_compiler
 from tests.example_diagrams import loop_diagram
+from tests.same_results import same
 
 try:
     find_compiler()
@@ -23,12 +24,6 @@ def decay_diagram(rate):
     d.add("p", SymbolicBlock(SymbolicPlant("decay", "decay", states=[State(x, 1.0)], outputs=[Output("y", [x])],
                                            derivatives=[-rate * x])))
     return d
-
-
-def same(r1, r2):
-    assert np.array_equal(r1.time, r2.time) and r1.names == r2.names
-    for name in r1.names:
-        assert np.array_equal(r1[name], r2[name]), name
 
 
 def test_libraries_loaded_together_keep_their_own_functions():

@@ -14,6 +14,7 @@ from diagrams import Diagram, SimulationError, compile_diagram, simulate
 from diagrams.engine.compile import ARRAY_MODE_STATES
 from diagrams.engine.native import find_compiler, source
 from tests.example_plants import oscillator, saturated_law
+from tests.same_results import same
 
 try:
     find_compiler()
@@ -38,12 +39,6 @@ def loop_diagram(k_value=4.0, swapped=False, models=(OSC, PD)):
     d.connect("err.y", "ctrl.e")
     d.connect("ctrl.F", "m.F")
     return d
-
-
-def same(r1, r2):
-    assert np.array_equal(r1.time, r2.time) and r1.names == r2.names
-    for name in r1.names:
-        assert np.array_equal(r1[name], r2[name]), name
 
 
 def test_a_selection_of_signals_is_logged_alone_and_as_in_python():
