@@ -7,9 +7,10 @@ drift apart.
 """
 
 from .block import PlantBlock, SymbolicBlock
+from .replicate import Replicas, replicate
 from .system import SymbolicSystem
 from .plant import (Constraint, Dependency, Input, NumericPlant, Output, PortLayout, PortSpec, Scalar, State,
                     SymbolicParameter, SymbolicPlant)
 
-__all__ = ["PlantBlock", "SymbolicBlock", "Constraint", "Dependency", "Input", "NumericPlant", "Output", "PortLayout", "PortSpec",
+__all__ = ["PlantBlock", "SymbolicBlock", "Replicas", "replicate", "Constraint", "Dependency", "Input", "NumericPlant", "Output", "PortLayout", "PortSpec",
            "Scalar", "State", "SymbolicParameter", "SymbolicPlant", "SymbolicSystem"]

@@ -52,7 +52,12 @@ class SymbolicBlock(Block):
         self._cuts = [(p.offset, p.offset + p.size) for p in lay.outputs]
         self.params_values = self.num.p
         self._f, self._g = self._on_first_call("f"), self._on_first_call("g")
-        self._flat = (lambda u: u[0]) if len(lay.inputs) == 1 else (lambda u: [v for ui in u for v in ui])
+        if len(lay.inputs) == 1:
+            self._flat = lambda u: u[0]
+        elif model.replicas is not None and model.replicas.loop:  # arrays of many copies
+            self._flat = np.concatenate
+        else:
+            self._flat = lambda u: [v for ui in u for v in ui]
         self._u0 = list(model.u0)
         if self.n_states and lay.n_outputs == n and not self.feedthrough and self._is_state_output():
             self.outputs_are_states = len(self.outputs) == 1
@@ -64,9 +69,11 @@ class SymbolicBlock(Block):
 
     def _on_first_call(self, which):
         """A stand-in for the lambdified ``f`` or ``g`` that puts the real one in its place at its
-        first call (lambdify costs time a run on the C backend never needs)."""
+        first call (lambdify costs time a run on the C backend never needs). The n copies of one model
+        (``model.replicas``) are evaluated on numpy arrays of the copies."""
         def first(*args):
-            fn = self.model.function(which, self.num.backend)
+            reps = self.model.replicas
+            fn = reps.function(which) if reps is not None and reps.loop else self.model.function(which, self.num.backend)
             setattr(self, f"_{which}", fn)
             return fn(*args)
         return first

@@ -455,6 +455,11 @@ class SymbolicPlant:
         and held: a sampled source).
     """
 
+    replicas = None
+    """Set by :func:`~blocks.symbolic.replicate.replicate` on a model written out from n copies of
+    one model (a :class:`~blocks.symbolic.replicate.Replicas`): the master may then evaluate the
+    copies as one loop."""
+
     def __init__(
         self,
         name: str,

@@ -1,8 +1,9 @@
 """What chapter 3's N-robot blocks share when written as equations (sympy).
 
-* :data:`SYMBOLIC_MAX_ROBOTS`: above this N a chapter-3 block keeps its hand-written numpy
-  path and builds no model (the model's exact Jacobians cost O(N^2) sympy entries: see the
-  numbers in README, "Notes on the thesis", chapter 3); :func:`wants_equations` decides.
+* :data:`SYMBOLIC_MAX_ROBOTS`: above this N the chapter-3 controller keeps its hand-written numpy
+  path and builds no model (its graph coupling makes the model O(N^2) sympy work: see the numbers
+  in README, "Notes on the thesis", chapter 3), and the robot blocks, whose copies are independent,
+  are evaluated as one loop over the robots (:mod:`.robots`); :func:`wants_equations` decides.
 * :func:`indexed`: the per-robot copies ``name_1 .. name_N`` of a symbol.
 * :func:`declared_ports`: a symbolic block's ports re-declared with the block's own
   descriptions and port units, keeping the feedthrough its model derived.
@@ -17,7 +18,8 @@ from ...core import Port
 __all__ = ["SYMBOLIC_MAX_ROBOTS", "wants_equations", "indexed", "declared_ports"]
 
 SYMBOLIC_MAX_ROBOTS = 20
-"""Largest N for which the chapter-3 blocks are built from their equations (else numpy)."""
+"""Largest N for which the chapter-3 controller is built from its equations (else numpy) and the
+robots' copies are written out (else a loop over the robots)."""
 
 
 def wants_equations(n: int) -> bool:

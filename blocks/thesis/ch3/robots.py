@@ -6,13 +6,17 @@
 * :class:`DoubleIntegrators`    (3.9): ``dz/dt = v``, ``dv/dt = u + delta``.
 
 One definition of the physics: :func:`blocks.robots.models.dynamic_robot`, the sympy model of
-one robot. :func:`dynamic_robots_model` is N copies of it (indexed symbols, shared parameters
-m, I, R, r, d); :func:`input_transformation_model` derives (3.8) from the same model (the head
-acceleration ``d/dt H U`` is affine in the torques, ``G tau + sigma``, solved for ``tau``).
-The blocks are :class:`~blocks.symbolic.SymbolicBlock` s of these models (built once per N,
-cached) for N <= :data:`~.equations.SYMBOLIC_MAX_ROBOTS`; above it they keep the hand-written
-numpy path of :mod:`blocks.robots.dynamics` (``model`` is then None; the equations still exist,
-``*_model(n)``; ``tests/blocks/thesis/test_ch3_equations.py`` ties both paths together).
+one robot. :func:`one_dynamic_robot` renames it for chapter 3; :func:`dynamic_robots_model` is N
+copies of it (:func:`~blocks.symbolic.replicate.replicate`: indexed symbols, shared parameters m, I,
+R, r, d); :func:`one_input_transformation` derives (3.8) from the same model (the head acceleration
+``d/dt H U`` is affine in the torques, ``G tau + sigma``, solved for ``tau``), replicated by
+:func:`input_transformation_model`; :func:`one_double_integrator` is (3.9). The blocks are
+:class:`~blocks.symbolic.SymbolicBlock` s of these models (built once per N, cached) for any N: up
+to :data:`~.equations.SYMBOLIC_MAX_ROBOTS` robots the copies are written out (each its own C,
+the scalar Python path), above it they are evaluated as one loop over the robots (a C ``for``
+loop over one robot's statements; numpy arrays of the robots in Python), so a C text does not grow
+with N. ``tests/blocks/thesis/test_ch3_equations.py`` ties both ways to each other and to the
+hand-written physics of :mod:`blocks.robots.dynamics`.
 The uncertainty ``Delta = [D_x, D_y, D_theta]`` of (3.2) enters the physical model
 (``DynamicRobots.Delta``), uniformly distributed on [-0.025, 0.025] as section 3.4 states;
 through (3.10) it is a much larger ``delta`` on (3.9); :class:`DoubleIntegrators` takes
@@ -26,11 +30,12 @@ import functools
 import numpy as np
 import sympy as sp
 
-from ...core import Block, Port, check_parameter
+from ...core import Port, check_parameter
 from ...robots.dynamics import RobotParameters
 from ...robots.models import dynamic_robot
 from ...symbolic import Input, Output, State, SymbolicBlock, SymbolicPlant
-from .equations import declared_ports, indexed, wants_equations
+from ...symbolic.replicate import STATES, replicate
+from .equations import declared_ports, wants_equations
 from .signals import network_signal, robot_count
 
 __all__ = ["DynamicRobots", "InputTransformation", "DoubleIntegrators", "dynamic_robots_model",
@@ -53,47 +58,64 @@ def _one_robot():
     return one, head, acc
 
 
+def _replicated(one, n: int, loop: bool | None, name: str, description: str, **kw) -> SymbolicPlant:
+    """``one()`` replicated ``n`` times (:func:`~blocks.symbolic.replicate.replicate`, built once per
+    structure). ``loop`` None: the copies of more than SYMBOLIC_MAX_ROBOTS robots are evaluated as one
+    loop, fewer are written out (each copy's C of its own, the scalar Python path)."""
+    loop = not wants_equations(n) if loop is None else bool(loop)
+    return _built(one, n, loop, name, description, tuple(sorted(kw.items(), key=lambda item: item[0])))
+
+
 @functools.cache
-def dynamic_robots_model(n: int) -> SymbolicPlant:
-    """N robots (3.2)-(3.4): :func:`~blocks.robots.models.dynamic_robot` with per-robot symbols.
+def _built(one, n, loop, name, description, kw):
+    kw = dict(kw)
+    if "groups" in kw:
+        kw["groups"] = dict(kw["groups"])
+    return replicate(one(), n, name, description, loop=loop, label="robot", **kw)
+
+
+@functools.cache
+def one_dynamic_robot() -> SymbolicPlant:
+    """One robot of chapter 3 (3.2)-(3.5): states ``x, y`` (head point), ``theta, nu, omega``; inputs
+    ``tau`` (``[tau_l, tau_r]``), ``Delta`` (``[D_x, D_y, D_theta]``); outputs ``z``, ``v`` (head velocity
+    H U) and ``body`` (``[theta, nu, omega]``): :func:`~blocks.robots.models.dynamic_robot` renamed."""
+    one, head, _ = _one_robot()
+    x, y, th, v, w = one.state_symbols
+    nu, om = sp.symbols("nu omega", real=True)
+    sub = {v: nu, w: om}
+    tl, tr, dx, dy, dt = one.input_symbols
+    units = ("m", "m", "rad", "m/s", "rad/s")
+    texts = ("head point x", "head point y", "heading", "linear velocity nu", "angular velocity omega")
+    return SymbolicPlant(
+        name="chapter3_robot", description="a dynamic robot of chapter 3, thesis eqs. (3.2)-(3.5)",
+        states=[State(s, 0.0, u, d) for s, u, d in zip((x, y, th, nu, om), units, texts)],
+        inputs=[Input("tau", (tl, tr), 0.0, "N.m"), Input("Delta", (dx, dy, dt), 0.0, None)],
+        outputs=[Output("z", (x, y), unit="m"), Output("v", [e.xreplace(sub) for e in head], unit="m/s"),
+                 Output("body", (th, nu, om), unit=None)],
+        parameters=one.parameters, derivatives=[e.xreplace(sub) for e in one.derivative_expressions],
+        constraints=one.constraints)
+
+
+def dynamic_robots_model(n: int, loop: bool | None = None) -> SymbolicPlant:
+    """N robots (3.2)-(3.4): :func:`one_dynamic_robot` replicated (per-robot symbols ``x_1``...,
+    shared parameters m, I, R, r, d).
 
     States ``[x_1, y_1, .., x_N, y_N, theta_1..N, nu_1..N, omega_1..N]``; inputs ``tau``
     (``[tau_l, tau_r]`` per robot), ``Delta`` (``[D_x, D_y, D_theta]`` per robot); outputs
     ``z`` (head points), ``v`` (head velocities H U, (3.5)), ``body`` (``[theta, nu, omega]``).
     """
-    one, head, _ = _one_robot()
-    xs, ys, th, nu, om = (indexed(k, n) for k in ("x", "y", "theta", "nu", "omega"))
-    tl, tr, dx, dy, dt = (indexed(k, n) for k in ("tau_l", "tau_r", "Delta_x", "Delta_y", "Delta_theta"))
-    f, heads = [], []
-    for i in range(n):
-        sub = dict(zip(one.state_symbols + one.input_symbols,
-                       (xs[i], ys[i], th[i], nu[i], om[i], tl[i], tr[i], dx[i], dy[i], dt[i])))
-        f.append([e.xreplace(sub) for e in one.derivative_expressions])
-        heads += [e.xreplace(sub) for e in head]
-    states = ([State(s, 0.0, "m", f"head point {s.name[0]} of robot {s.name[2:]}") for i in range(n)
-               for s in (xs[i], ys[i])] + [State(s, 0.0, "rad", "heading") for s in th]
-              + [State(s, 0.0, "m/s", "linear velocity nu") for s in nu]
-              + [State(s, 0.0, "rad/s", "angular velocity omega") for s in om])
-    derivs = ([f[i][k] for i in range(n) for k in (0, 1)] + [f[i][2] for i in range(n)]
-              + [f[i][3] for i in range(n)] + [f[i][4] for i in range(n)])
-    return SymbolicPlant(
-        name=f"dynamic_robots_{n}",
-        description=f"{n} dynamic robots of chapter 3, thesis eqs. (3.2)-(3.5)",
-        states=states,
-        inputs=[Input("tau", [s for i in range(n) for s in (tl[i], tr[i])], 0.0, "N.m"),
-                Input("Delta", [s for i in range(n) for s in (dx[i], dy[i], dt[i])], 0.0, None)],
-        outputs=[Output("z", [s for i in range(n) for s in (xs[i], ys[i])], unit="m"),
-                 Output("v", heads, unit="m/s"),
-                 Output("body", th + nu + om, unit=None)],
-        parameters=one.parameters, derivatives=derivs, constraints=one.constraints)
+    return _replicated(one_dynamic_robot, n, loop, f"dynamic_robots_{n}",
+                       f"{n} dynamic robots of chapter 3, thesis eqs. (3.2)-(3.5)",
+                       groups=((STATES, (2, 1, 1, 1)), ("body", (1, 1, 1))))
 
 
 @functools.cache
-def input_transformation_model(n: int) -> SymbolicPlant:
-    """(3.8) for N robots, ``tau = G^{-1}(u - sigma)`` with ``G tau + sigma`` the head acceleration
+def one_input_transformation() -> SymbolicPlant:
+    """(3.8) for one robot, ``tau = G^{-1}(u - sigma)`` with ``G tau + sigma`` the head acceleration
     of :func:`~blocks.robots.models.dynamic_robot` at ``Delta = 0``: ``G = H P`` (3.6), ``H`` the
     head Jacobian (3.5), ``P = Mbar^{-1} Bbar`` the torque gain of (3.4), ``sigma = dH/dt U`` (3.7),
-    all read off the model's expressions."""
+    all read off the model's expressions. Inputs ``u`` (``[u_x, u_y]``), ``body``
+    (``[theta, nu, omega]``); output ``tau``."""
     one, head, acc = _one_robot()
     x, y, th0, v0, w0 = one.state_symbols
     tau = sp.Matrix(one.input_symbols[:2])
@@ -105,32 +127,44 @@ def input_transformation_model(n: int) -> SymbolicPlant:
     a = sp.Matrix(sp.symbols("a_x a_y", real=True))
     body_acc = (Hinv * (a - sigma)).applyfunc(lambda e: sp.trigsimp(sp.expand(e)))  # [a_nu, a_w]
     sol = P.inv().applyfunc(sp.factor) * body_acc  # tau = (H P)^{-1} (u - sigma)   (3.8)
-    ax, ay, th, nu, om = (indexed(k, n) for k in ("u_x", "u_y", "theta", "nu", "omega"))
-    taus = []
-    for i in range(n):
-        sub = {a[0]: ax[i], a[1]: ay[i], th0: th[i], v0: nu[i], w0: om[i]}
-        taus += [e.xreplace(sub) for e in sol]
+    ux, uy, nu, om = sp.symbols("u_x u_y nu omega", real=True)
+    sub = {a[0]: ux, a[1]: uy, v0: nu, w0: om}
     return SymbolicPlant(
-        name=f"input_transformation_{n}",
-        description=f"input transformation (3.8) of {n} dynamic robots of chapter 3",
-        inputs=[Input("u", [s for i in range(n) for s in (ax[i], ay[i])], 0.0, "m/s2"),
-                Input("body", th + nu + om, 0.0, None)],
-        outputs=[Output("tau", taus, unit="N.m")],
+        name="chapter3_input_transformation", description="input transformation (3.8) of a dynamic robot of chapter 3",
+        inputs=[Input("u", (ux, uy), 0.0, "m/s2"), Input("body", (th0, nu, om), 0.0, None)],
+        outputs=[Output("tau", [e.xreplace(sub) for e in sol], unit="N.m")],
         parameters=one.parameters, constraints=one.constraints)
 
 
+def input_transformation_model(n: int, loop: bool | None = None) -> SymbolicPlant:
+    """(3.8) for N robots: :func:`one_input_transformation` replicated; inputs ``u`` (2N, per robot),
+    ``body`` (``[theta (N), nu (N), omega (N)]``), output ``tau`` (2N, per robot)."""
+    return _replicated(one_input_transformation, n, loop, f"input_transformation_{n}",
+                       f"input transformation (3.8) of {n} dynamic robots of chapter 3", groups=(("body", (1, 1, 1)),))
+
+
 @functools.cache
-def double_integrators_model(n: int) -> SymbolicPlant:
-    """(3.9) for N robots: states ``[z (2N), v (2N)]``, ``dz/dt = v``, ``dv/dt = u + delta``."""
-    z, v = indexed("z", 2 * n), indexed("v", 2 * n)
-    u, dl = indexed("u", 2 * n), indexed("delta", 2 * n)
+def one_double_integrator() -> SymbolicPlant:
+    """(3.9) for one robot: states ``z_x, z_y, v_x, v_y``, ``dz/dt = v``, ``dv/dt = u + delta``."""
+    zx, zy, vx, vy, ux, uy, dx, dy = sp.symbols("z_x z_y v_x v_y u_x u_y delta_x delta_y", real=True)
     return SymbolicPlant(
-        name=f"double_integrators_{n}",
-        description=f"{n} double integrators, thesis eq. (3.9)",
-        states=[State(s, 0.0, "m") for s in z] + [State(s, 0.0, "m/s") for s in v],
-        inputs=[Input("u", u, 0.0, "m/s2"), Input("delta", dl, 0.0, "m/s2")],
-        outputs=[Output("z", z, unit="m"), Output("v", v, unit="m/s")],
-        derivatives=v + [a + b for a, b in zip(u, dl)])
+        name="chapter3_double_integrator", description="a double integrator, thesis eq. (3.9)",
+        states=[State(zx, 0.0, "m"), State(zy, 0.0, "m"), State(vx, 0.0, "m/s"), State(vy, 0.0, "m/s")],
+        inputs=[Input("u", (ux, uy), 0.0, "m/s2"), Input("delta", (dx, dy), 0.0, "m/s2")],
+        outputs=[Output("z", (zx, zy), unit="m"), Output("v", (vx, vy), unit="m/s")],
+        derivatives=[vx, vy, ux + dx, uy + dy])
+
+
+def _axis_index(name: str, i: int) -> str:
+    """``z_x`` of robot i is ``z_{2i+1}``, ``z_y`` is ``z_{2i+2}`` (the flat (3.9) vectors' names)."""
+    base, axis = name.rsplit("_", 1)
+    return f"{base}_{2 * i + 1 + (axis == 'y')}"
+
+
+def double_integrators_model(n: int, loop: bool | None = None) -> SymbolicPlant:
+    """(3.9) for N robots: :func:`one_double_integrator` replicated; states ``[z (2N), v (2N)]``."""
+    return _replicated(one_double_integrator, n, loop, f"double_integrators_{n}", f"{n} double integrators, thesis eq. (3.9)",
+                       groups=((STATES, (2, 2)),), index_name=_axis_index)
 
 
 class DynamicRobots(SymbolicBlock):
@@ -163,47 +197,8 @@ class DynamicRobots(SymbolicBlock):
         outputs = [Port("z", 2 * N, "m", "head positions", depends_on=()),
                    Port("v", 2 * N, "m/s", "head velocities", depends_on=()),
                    Port("body", 3 * N, None, "[theta (N), nu (N), omega (N)]", depends_on=())]
-        p = self.p
-        if wants_equations(N):
-            super().__init__(dynamic_robots_model(N), x0, **_robot_params(p))
-            declared_ports(self, inputs, outputs)
-            return
-        self.model, self.x0, self.n_states = None, x0, 5 * N
-        self.set_ports(inputs=inputs, outputs=outputs)
-        self._kn, self._kw = 1.0 / (p.r * p.m), p.R / (p.r * p.reduced_inertia)
-
-    def compute_outputs(self, t, x, u):
-        if self.model is not None:
-            return SymbolicBlock.compute_outputs(self, t, x, u)
-        x = np.asarray(x, dtype=float)
-        N, d = self.n, self.p.d
-        th, nu, w = x[2 * N:3 * N], x[3 * N:4 * N], x[4 * N:]
-        c, s = np.cos(th), np.sin(th)
-        v = np.empty(2 * N)
-        v[0::2] = c * nu - d * s * w
-        v[1::2] = s * nu + d * c * w
-        return x[:2 * N], v, x[2 * N:]
-
-    def derivatives(self, t, x, u):
-        if self.model is not None:
-            return self._f(t, x, self._flat(u), self.params_values)
-        x = np.asarray(x, dtype=float)
-        tau = np.asarray(u[0], dtype=float)
-        D = np.asarray(u[1], dtype=float)
-        N, p = self.n, self.p
-        th, nu, w = x[2 * N:3 * N], x[3 * N:4 * N], x[4 * N:]
-        c, s = np.cos(th), np.sin(th)
-        tl, tr = tau[0::2], tau[1::2]
-        Dx, Dy, Dt = D[0::3], D[1::3], D[2::3]
-        dnu = self._kn * (tl + tr) - (c * Dx + s * Dy) / p.m
-        dw = self._kw * (tl - tr) - (-p.d * s * Dx + p.d * c * Dy + Dt) / p.reduced_inertia
-        dx = np.empty(5 * N)
-        dx[0:2 * N:2] = c * nu - p.d * s * w
-        dx[1:2 * N:2] = s * nu + p.d * c * w
-        dx[2 * N:3 * N] = w
-        dx[3 * N:4 * N] = dnu
-        dx[4 * N:] = dw
-        return dx
+        super().__init__(dynamic_robots_model(N), x0, **_robot_params(self.p))
+        declared_ports(self, inputs, outputs)
 
 
 class InputTransformation(SymbolicBlock):
@@ -222,31 +217,8 @@ class InputTransformation(SymbolicBlock):
         inputs = [Port("u", 2 * N, "m/s2", "desired head accelerations"),
                   Port("body", 3 * N, None, "[theta, nu, omega]")]
         outputs = [Port("tau", 2 * N, "N.m", "wheel torques [tau_l, tau_r]")]
-        if wants_equations(N):
-            super().__init__(input_transformation_model(N), **_robot_params(self.p))
-            declared_ports(self, inputs, outputs)
-            return
-        self.model = None
-        self.set_ports(inputs=inputs, outputs=outputs)
-
-    def compute_outputs(self, t, x, u):
-        if self.model is not None:
-            return SymbolicBlock.compute_outputs(self, t, x, u)
-        a = np.asarray(u[0], dtype=float)
-        b = np.asarray(u[1], dtype=float)
-        N, p = self.n, self.p
-        th, nu, w = b[:N], b[N:2 * N], b[2 * N:]
-        c, s = np.cos(th), np.sin(th)
-        # u - sigma (3.7), then [a_nu, a_w] = H^{-1}(u - sigma)
-        ex = a[0::2] + nu * w * s + p.d * w * w * c
-        ey = a[1::2] - nu * w * c + p.d * w * w * s
-        a_nu = c * ex + s * ey
-        a_w = (-s * ex + c * ey) / p.d
-        k = p.reduced_inertia / p.R
-        tau = np.empty(2 * N)
-        tau[0::2] = 0.5 * p.r * (p.m * a_nu + k * a_w)
-        tau[1::2] = 0.5 * p.r * (p.m * a_nu - k * a_w)
-        return (tau,)
+        super().__init__(input_transformation_model(N), **_robot_params(self.p))
+        declared_ports(self, inputs, outputs)
 
 
 class DoubleIntegrators(SymbolicBlock):
@@ -264,21 +236,5 @@ class DoubleIntegrators(SymbolicBlock):
         inputs = [Port("u", 2 * N, "m/s2", "head accelerations"),
                   Port("delta", 2 * N, "m/s2", "lumped uncertainty delta (3.9)")]
         outputs = [Port("z", 2 * N, "m", depends_on=()), Port("v", 2 * N, "m/s", depends_on=())]
-        if wants_equations(N):
-            super().__init__(double_integrators_model(N), x0)
-            declared_ports(self, inputs, outputs)
-            return
-        self.model, self.x0, self.n_states = None, x0, 4 * N
-        self.set_ports(inputs=inputs, outputs=outputs)
-
-    def compute_outputs(self, t, x, u):
-        if self.model is not None:
-            return SymbolicBlock.compute_outputs(self, t, x, u)
-        x = np.asarray(x, dtype=float)
-        return x[:2 * self.n], x[2 * self.n:]
-
-    def derivatives(self, t, x, u):
-        if self.model is not None:
-            return self._f(t, x, self._flat(u), self.params_values)
-        x = np.asarray(x, dtype=float)
-        return np.concatenate([x[2 * self.n:], np.asarray(u[0], float) + np.asarray(u[1], float)])
+        super().__init__(double_integrators_model(N), x0)
+        declared_ports(self, inputs, outputs)

@@ -151,6 +151,23 @@ def _support(model) -> tuple[str, ...]:
     return parts["support"]
 
 
+def _places(model, reps) -> tuple:
+    """Where the model's elements are, as (offset, stride) in ``rep`` (the copy, 0 where the model is
+    not a loop): its states', its inputs' (port name, place) and its outputs' (port name, place), in
+    the (one) model's order."""
+    if reps is not None:
+        return (reps.states, [(p, (o, s)) for p, o, s in reps.inputs], [(p, (o, s)) for p, o, s in reps.outputs])
+    flat = lambda ports, size: [(p.name, (e, 0)) for p in ports for e in range(size(p))]
+    return ([(i, 0) for i in range(len(model.state_symbols))], flat(model.inputs, lambda p: p.size),
+            flat(model.outputs, lambda p: p.size))
+
+
+def _at(base: int, place) -> str:
+    """The C index of an element at ``place`` (offset, stride) past ``base``."""
+    offset, stride = place
+    return f"{base + offset}" if stride == 0 else f"{base + offset} + {stride} * rep"
+
+
 @dataclass
 class Run:
     """Consecutive fused nodes: their C function ``run<index>``, the signals it reads that Python
@@ -309,41 +326,45 @@ class FusedSource:
         return not any(blk.output_dependencies(p) for p in self._ports(node))
 
     def _node_code(self, node, k: int, b: str | None = None) -> list[str]:
-        """The C statements of one node: its outputs (or, ``node`` = DERIVATIVES, block ``b``'s derivatives)."""
+        """The C statements of one node: its outputs (or, ``node`` = DERIVATIVES, block ``b``'s derivatives).
+        A model written out from n copies of one (``replicas`` with ``loop``) is a loop over the one
+        model's statements (:func:`_places`)."""
         b = b if node in (DERIVATIVES, UPDATES) else block_of(node)
         form, blk = self.forms[b], self.c.blocks[b]
         model = form.model
-        names = {}  # the model's symbol names -> the C array entries they are in this diagram
+        reps = model.replicas if model.replicas is not None and model.replicas.loop else None
+        one = reps.one if reps is not None else model
+        states, inputs, outputs = _places(model, reps)
+        names = {}  # the (one) model's symbol names -> the C array entries they are in this diagram
         if model.time is not None:
             names[model.time.name] = "t"
-        if form.n_states:
-            a = self.c.state_slice[b][0]
-            names.update({s.name: f"X[{a + i}]" for i, s in enumerate(model.state_symbols)})
-        if form.n_dstates:
-            a = self.discrete_offset[b]
-            names.update({s.name: f"XD[{a + i}]" for i, s in enumerate(model.state_symbols)})
-        for port, mport in zip(blk.inputs, model.inputs):
-            off = self.sig_offset[self.c.connections[(b, port.name)]]
-            names.update({s.name: f"S[{off + e}]" for e, s in enumerate(mport.symbols)})
+        if form.n_states or form.n_dstates:
+            array, a = ("X", self.c.state_slice[b][0]) if form.n_states else ("XD", self.discrete_offset[b])
+            names.update({s.name: f"{array}[{_at(a, place)}]" for s, place in zip(one.state_symbols, states)})
+        offsets = {port.name: self.sig_offset[self.c.connections[(b, port.name)]] for port in blk.inputs}
+        names.update({s.name: f"S[{_at(offsets[port], place)}]"
+                      for s, (port, place) in zip(one.input_symbols, inputs)})
         po = self.param_offset[b]
         names.update({s.name: f"P[{po + i}]" for i, s in enumerate(model.parameter_symbols)})
         targets = []
         if node == DERIVATIVES:
             a = self.c.state_slice[b][0]
-            targets = [f"DX[{a + i}]" for i in range(form.n_states)]
+            targets = [f"DX[{_at(a, place)}]" for place in states]
         elif node == UPDATES:
-            targets = [f"next[{i}]" for i in range(form.n_dstates)]
+            targets = [f"next[{_at(0, place)}]" for place in states]
         else:
             ports = self._ports(node)
             for port in ports:
                 off = self.sig_offset[(b, port)]
-                targets += [f"S[{off + e}]" for e in range(blk.output_port(port).size)]
+                targets += [f"S[{_at(off, place)}]" for name, place in outputs if name == port]
         kind = node if node in (DERIVATIVES, UPDATES) else tuple(ports)
-        lines = _template(model, kind)
+        lines = _template(one, kind)
         if not lines:
             return []
         names.update({f"ZT{j}": target for j, target in enumerate(targets)})
         body = [_IDENT.sub(lambda m: names.get(m.group(0), m.group(0)), line) for line in lines]
+        if reps is not None:
+            body = [f"        for (long rep = 0; rep < {reps.n}; rep++) {{", *body, "        }"]
         what = f"{b}: {type(blk).__name__}" + (" (input-free outputs)" if isinstance(node, tuple) else
                                                f" ({node})" if node in (DERIVATIVES, UPDATES) else "")
         head = f"    {{ /* {what.replace('*/', '* /')} */"

@@ -1,12 +1,14 @@
-"""Chapter 3's blocks written as equations: each against its hand-written numpy path (kept for
-N > SYMBOLIC_MAX_ROBOTS) and against closed forms, at random states and inputs; exact
-Jacobians against central differences."""
+"""Chapter 3's robot blocks written as equations, each one robot's model replicated: written out
+(N <= SYMBOLIC_MAX_ROBOTS) and evaluated as a loop over the robots (above), both against the
+hand-written physics of :mod:`blocks.robots.dynamics` and against each other, at random states
+and inputs; closed forms; exact Jacobians against central differences."""
 
 import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from blocks.robots.dynamics import RobotParameters
+from blocks.robots.dynamics import (RobotParameters, acceleration_from_torques, head_velocity,
+                                    torques_from_acceleration)
 from blocks.testing import check_block
 from blocks.thesis.ch3 import equations
 from blocks.thesis.ch3 import DoubleIntegrators, DynamicRobots, InputTransformation, Leader
@@ -16,8 +18,8 @@ N = 3
 seeds = st.integers(0, 2**32 - 1)
 
 
-def numpy_path(cls, *args, **kw):
-    """``cls(*args, **kw)`` built on its hand-written numpy path (as for N > SYMBOLIC_MAX_ROBOTS)."""
+def looped(cls, *args, **kw):
+    """``cls(*args, **kw)`` with its robots evaluated as one loop (as for N > SYMBOLIC_MAX_ROBOTS)."""
     saved = equations.SYMBOLIC_MAX_ROBOTS
     equations.SYMBOLIC_MAX_ROBOTS = 0
     try:
@@ -31,44 +33,85 @@ def _params(rng):
                            r=rng.uniform(0.015, 0.025), d=rng.uniform(0.02, 0.05))
 
 
+def test_both_ways_are_the_same_model():
+    written, loop = dynamic_robots_model(N, loop=False), dynamic_robots_model(N, loop=True)
+    assert written.replicas.loop is False and loop.replicas.loop is True
+    assert written.derivative_expressions == loop.derivative_expressions
+    assert written.output_expressions == loop.output_expressions
+    blk = looped(DynamicRobots, N, np.zeros((N, 2)))
+    assert blk.model is loop and DynamicRobots(N, np.zeros((N, 2))).model is written
+
+
 @settings(max_examples=30, deadline=None)
 @given(seeds)
-def test_dynamic_robots_equations_are_the_numpy_robots(seed):
+def test_dynamic_robots_are_3_4_and_3_5(seed):
     rng = np.random.default_rng(seed)
     p = _params(rng)
     z, th, U = rng.normal(size=(N, 2)), rng.normal(size=N), rng.normal(size=(N, 2))
-    sym = DynamicRobots(N, z, th, p, body0=U)
-    fast = numpy_path(DynamicRobots, N, z, th, p, body0=U)
-    assert sym.model is not None and fast.model is None
-    x = sym.initial_state() + rng.normal(size=5 * N)
-    u = (rng.normal(size=2 * N) * 1e-3, rng.normal(size=3 * N) * 0.025)
-    np.testing.assert_allclose(sym.derivatives(0, x, u), fast.derivatives(0, x, u), rtol=1e-12, atol=1e-12)
-    for a, b in zip(sym.compute_outputs(0, x, None), fast.compute_outputs(0, x, None)):
-        np.testing.assert_allclose(a, b, rtol=1e-13, atol=1e-15)
-    assert np.array_equal(sym.initial_state(), fast.initial_state())
+    x = np.concatenate([z.ravel(), th, U[:, 0], U[:, 1]])
+    tau, D = rng.normal(size=(N, 2)) * 1e-3, rng.normal(size=(N, 3)) * 0.025
+    # the head accelerates as (3.6) with (3.10): d/dt (H U) = H dU/dt + sigma
+    head = head_velocity(th, U[:, 0], U[:, 1], p.d)
+    acc = acceleration_from_torques(tau, th, U[:, 0], U[:, 1], p, D)
+    for blk in (DynamicRobots(N, z, th, p, body0=U), looped(DynamicRobots, N, z, th, p, body0=U)):
+        assert np.array_equal(blk.initial_state(), x)
+        dx = np.asarray(blk.derivatives(0, x, (tau.ravel(), D.ravel())), float)
+        np.testing.assert_allclose(dx[:2 * N], head.ravel(), rtol=1e-13, atol=1e-15)
+        np.testing.assert_allclose(dx[2 * N:3 * N], U[:, 1], rtol=0, atol=0)
+        c, s = np.cos(th), np.sin(th)
+        dnu, dw = dx[3 * N:4 * N], dx[4 * N:]
+        # H dU/dt + sigma, sigma (3.7) = d/dt H at fixed U
+        got = np.stack([c * dnu - p.d * s * dw, s * dnu + p.d * c * dw], -1)
+        sigma = np.stack([-U[:, 0] * U[:, 1] * s - p.d * U[:, 1] ** 2 * c, U[:, 0] * U[:, 1] * c - p.d * U[:, 1] ** 2 * s], -1)
+        np.testing.assert_allclose(got + sigma, acc, rtol=1e-9, atol=1e-9 * np.abs(acc).max())
+        z_out, v_out, body = blk.compute_outputs(0, x, None)
+        assert np.array_equal(np.asarray(z_out, float), z.ravel())
+        np.testing.assert_allclose(v_out, head.ravel(), rtol=1e-13, atol=1e-15)
+        assert np.array_equal(np.asarray(body, float), x[2 * N:])
 
 
 @settings(max_examples=30, deadline=None)
 @given(seeds)
-def test_input_transformation_equations_are_3_8(seed):
+def test_looped_robots_are_the_written_out_ones(seed):
     rng = np.random.default_rng(seed)
     p = _params(rng)
-    sym, fast = InputTransformation(N, p), numpy_path(InputTransformation, N, p)
-    u = (rng.normal(size=2 * N), rng.normal(size=3 * N))
-    np.testing.assert_allclose(sym.compute_outputs(0, None, u)[0], fast.compute_outputs(0, None, u)[0],
-                               rtol=1e-11, atol=1e-15)
+    z = rng.normal(size=(N, 2))
+    pairs = [(DynamicRobots(N, z, 0.0, p), looped(DynamicRobots, N, z, 0.0, p), 5 * N, (2 * N, 3 * N)),
+             (InputTransformation(N, p), looped(InputTransformation, N, p), 0, (2 * N, 3 * N)),
+             (DoubleIntegrators(N, z), looped(DoubleIntegrators, N, z), 4 * N, (2 * N, 2 * N))]
+    for written, loop, nx, sizes in pairs:
+        x = rng.normal(size=nx)
+        u = tuple(rng.normal(size=k) for k in sizes)
+        pairs = list(zip(loop.compute_outputs(0, x if nx else None, u), written.compute_outputs(0, x if nx else None, u)))
+        if nx:
+            pairs.append((loop.derivatives(0, x, u), written.derivatives(0, x, u)))
+        for a, b in pairs:  # the same expressions; their common subexpressions may be grouped otherwise
+            b = np.asarray(b, float)
+            np.testing.assert_allclose(a, b, rtol=1e-13, atol=1e-13 * np.abs(b).max())
+
+
+@settings(max_examples=30, deadline=None)
+@given(seeds)
+def test_input_transformation_is_3_8(seed):
+    rng = np.random.default_rng(seed)
+    p = _params(rng)
+    a, th, nu, om = rng.normal(size=(N, 2)), rng.normal(size=N), rng.normal(size=N), rng.normal(size=N)
+    want = torques_from_acceleration(a, th, nu, om, p).ravel()
+    for blk in (InputTransformation(N, p), looped(InputTransformation, N, p)):
+        got = blk.compute_outputs(0, None, (a.ravel(), np.concatenate([th, nu, om])))[0]
+        np.testing.assert_allclose(got, want, rtol=1e-11, atol=1e-15)
 
 
 @settings(max_examples=20, deadline=None)
 @given(seeds)
-def test_double_integrators_equations_are_3_9(seed):
+def test_double_integrators_are_3_9(seed):
     rng = np.random.default_rng(seed)
     z0, v0 = rng.normal(size=(N, 2)), rng.normal(size=(N, 2))
-    sym, fast = DoubleIntegrators(N, z0, v0), numpy_path(DoubleIntegrators, N, z0, v0)
     x, u = rng.normal(size=4 * N), (rng.normal(size=2 * N), rng.normal(size=2 * N))
-    assert np.array_equal(sym.derivatives(0, x, u), fast.derivatives(0, x, u))
-    assert np.array_equal(np.concatenate(sym.compute_outputs(0, x, None)), x)
-    assert np.array_equal(sym.initial_state(), fast.initial_state())
+    for blk in (DoubleIntegrators(N, z0, v0), looped(DoubleIntegrators, N, z0, v0)):
+        assert np.array_equal(np.asarray(blk.derivatives(0, x, u), float), np.concatenate([x[2 * N:], u[0] + u[1]]))
+        assert np.array_equal(np.concatenate(blk.compute_outputs(0, x, None)), x)
+        assert np.array_equal(blk.initial_state(), np.concatenate([z0.ravel(), v0.ravel()]))
 
 
 @settings(max_examples=40, deadline=None)
@@ -103,10 +146,9 @@ def test_exact_jacobians_match_central_differences(model):
             np.testing.assert_allclose(exact, fd, rtol=1e-6, atol=1e-6 * max(1.0, np.abs(exact).max()), err_msg=name)
 
 
-def test_numpy_path_blocks_pass_check_block():
+def test_looped_blocks_pass_check_block():
     z0 = np.zeros((N, 2))
-    for blk in (numpy_path(DynamicRobots, N, z0), numpy_path(InputTransformation, N),
-                numpy_path(DoubleIntegrators, N, z0)):
+    for blk in (looped(DynamicRobots, N, z0), looped(InputTransformation, N), looped(DoubleIntegrators, N, z0)):
         check_block(blk)
 
 
