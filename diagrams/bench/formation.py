@@ -8,9 +8,10 @@ The numpy loop does the same computation (same sparse L + B, same fractional
 operator, same random draws) with no blocks; all are run in the same process,
 and their final states are compared. The diagram runs on the Python backend and on the C
 backend (``backend="c"``: the blocks with equations fused into generated C, the others Python,
-called once per stage). The robots and (3.8) have equations up to N = ``SYMBOLIC_MAX_ROBOTS``; there
-the whole loop (leader, ADFOFTSMC, the seeded uncertainty's PCG64 draws) runs in C, above it the
-robots run numpy and the sampled blocks stay Python with them. Reported: wall times and their ratios to the
+called once per stage). The controller has equations up to N = ``SYMBOLIC_MAX_ROBOTS``; there
+the whole loop (leader, ADFOFTSMC, the seeded uncertainty's PCG64 draws) runs in C. Above it the
+robots and (3.8) are a C loop over the robots, called once per stage, and the sampled ADFOFTSMC
+(numpy) and uncertainty stay Python. Reported: wall times and their ratios to the
 numpy loop, the C backend's time per robot-step and its build time.
 """
 
@@ -122,8 +123,8 @@ def rows(T: float = 10.0, sizes=(10, 100, 1000), dt: float = 1e-3, symbolic_max:
     the C backend (``backend="c"``, its fused C built before timing: ``build_s`` the first build,
     compiler included, or the cache's), their ratios to the numpy loop, the blocks fused, and the
     largest differences of the final states (C against numpy; C against Python, expected 0).
-    ``symbolic_max`` replaces ``SYMBOLIC_MAX_ROBOTS`` while the diagrams are built (equations for
-    more robots: the build then takes seconds to minutes, see README)."""
+    ``symbolic_max`` replaces ``SYMBOLIC_MAX_ROBOTS`` while the diagrams are built (the controller's
+    equations for more robots: the build then takes seconds to minutes, see README)."""
     from blocks.thesis.ch3 import equations
 
     from ..engine import compile_diagram, simulate
@@ -169,9 +170,9 @@ def print_table(T: float = 10.0, sizes=(10, 100, 1000), symbolic_max: int | None
         print(f"{r['N']:>5} {r['numpy_s']:>8.2f} {r['python_s']:>9.2f} {r['python_ratio']:>8.2f} {r['c_s']:>8.2f} "
               f"{r['c_ratio']:>8.2f} {r['c_us_per_robot_step']:>16.3f} {build:>10} {r['max_state_difference']:>10.1e} "
               f"{r['c_python_difference']:>8.1e}  {', '.join(r['fused']) or 'none'}")
-    print(f"(the robots and (3.8) have equations up to N = {symbolic_max or _max_robots()}: there the whole"
-          " loop runs in C; above it they run numpy, and the sampled ADFOFTSMC and uncertainty, which fuse only"
-          " in a wholly fused diagram, run Python with them: see README, Benchmarks)")
+    print(f"(ADFOFTSMC has equations up to N = {symbolic_max or _max_robots()}: there the whole loop runs in C;"
+          " above it the robots and (3.8) are a C loop over the robots and the sampled ADFOFTSMC (numpy) and"
+          " uncertainty, which fuse only in a wholly fused diagram, run Python: see README, Benchmarks)")
     return rs
 
 
