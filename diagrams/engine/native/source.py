@@ -341,7 +341,8 @@ class FusedSource:
         if form.n_states or form.n_dstates:
             array, a = ("X", self.c.state_slice[b][0]) if form.n_states else ("XD", self.discrete_offset[b])
             names.update({s.name: f"{array}[{_at(a, place)}]" for s, place in zip(one.state_symbols, states)})
-        offsets = {port.name: self.sig_offset[self.c.connections[(b, port.name)]] for port in blk.inputs}
+        offsets = {mport.name: self.sig_offset[self.c.connections[(b, port.name)]]  # the ports in order
+                   for port, mport in zip(blk.inputs, model.inputs)}
         names.update({s.name: f"S[{_at(offsets[port], place)}]"
                       for s, (port, place) in zip(one.input_symbols, inputs)})
         po = self.param_offset[b]
