@@ -31,7 +31,7 @@ import numpy as np
 from .discretisation import discrete_matrices
 from .parameters import check_discretisation, check_scalar, vector_floats
 
-__all__ = ["FollowerError", "desired_motion", "formation_error", "feedforward", "error_dynamics",
+__all__ = ["FollowerError", "desired_motion", "formation_error", "formation_errors", "feedforward", "error_dynamics",
            "linearise", "discretise", "discrete_error_model"]
 
 
@@ -96,6 +96,39 @@ def formation_error(q_l, u_l, q_f, L_d, psi_d, du_l=(0.0, 0.0), reverse=False):
     dx, dy = p[0] - x_f, p[1] - y_f
     e = np.array([c * dx + s * dy, -s * dx + c * dy, _wrap(th_d - th_f)])
     return FollowerError(e, v_d, w_d, np.array([p[0], p[1], th_d]))
+
+
+#: math's functions elementwise (numpy's SIMD atan2 differs from the C library's in the last bit)
+_ATAN2, _COS, _SIN = (np.frompyfunc(f, k, 1) for f, k in ((math.atan2, 2), (math.cos, 1), (math.sin, 1)))
+
+
+def _floats(values) -> np.ndarray:
+    return np.asarray(values, dtype=float)
+
+
+def formation_errors(q_l, u_l, q_f, L_d, psi_d, reverse=False) -> np.ndarray:
+    """The error e (4.6) of :func:`formation_error` at many samples at once (rows of ``q_l``,
+    ``u_l``, ``q_f``; shape (n, 3)): the same arithmetic in the same order, elementwise, with
+    ``math``'s functions, so the same bits. Raises ValueError where the desired point is at rest."""
+    q_l, u_l, q_f = _floats(q_l), _floats(u_l), _floats(q_f)
+    L = check_scalar(L_d, "L_d")
+    th = q_l[:, 2]
+    a = th + check_scalar(psi_d, "psi_d")
+    c, s, ca, sa = (_floats(f(x)) for f, x in ((_COS, th), (_SIN, th), (_COS, a), (_SIN, a)))
+    v, w = u_l[:, 0], u_l[:, 1]
+    p0, p1 = q_l[:, 0] + L * ca, q_l[:, 1] + L * sa
+    dp0, dp1 = v * c - L * w * sa, v * s + L * w * ca
+    rest = ~(dp0 * dp0 + dp1 * dp1 > 1e-24)
+    if rest.any():
+        k = int(np.argmax(rest))
+        raise ValueError(f"desired point is at rest at sample {k} (q_l={q_l[k].tolist()}, u_l={u_l[k].tolist()}): "
+                         "theta_d and w_d of (4.4), (4.8) are undefined")
+    wrap = lambda angle: _floats(_ATAN2(_SIN(angle), _COS(angle)))
+    th_d = wrap(_floats(_ATAN2(dp1, dp0)) + (1.0 if reverse else 0.0) * math.pi)
+    th_f = q_f[:, 2]
+    cf, sf = _floats(_COS(th_f)), _floats(_SIN(th_f))
+    dx, dy = p0 - q_f[:, 0], p1 - q_f[:, 1]
+    return np.stack([cf * dx + sf * dy, -sf * dx + cf * dy, wrap(th_d - th_f)], axis=1)
 
 
 def feedforward(e, v_d, w_d):

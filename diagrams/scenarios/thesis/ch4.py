@@ -31,7 +31,7 @@ import numpy as np
 
 from blocks import Sum
 from blocks.thesis.ch4 import DPSMFormation, DSMFormation, KinematicDisturbance
-from blocks.thesis.ch4.error_model import formation_error
+from blocks.thesis.ch4.error_model import formation_errors
 from blocks.thesis.ch4.parameters import DEFAULT_TS, THESIS_GAINS
 from blocks.robots.unicycle import Unicycle
 from blocks.robots.trajectories import Circle, FigureEight
@@ -137,11 +137,7 @@ def _build_comparison(p):
 def error_series(res, p):
     """Formation error e (4.6) at every logged time, from the logged leader and
     follower signals (not the controller's held sample); shape (N, 3)."""
-    q_l, U_l, q_f = res["leader.q"], res["leader.U"], res["follower.q"]
-    dU = res["leader.dU"] if "leader.dU" in res else np.zeros_like(U_l)
-    L_d, psi_d = p["L_d"], p["psi_d"]
-    rows = zip(q_l.tolist(), U_l.tolist(), q_f.tolist(), dU.tolist())  # lists: formation_error's fast path
-    return np.array([formation_error(a, b, c, L_d, psi_d, d).e for a, b, c, d in rows]).reshape(-1, 3)
+    return formation_errors(res["leader.q"], res["leader.U"], res["follower.q"], p["L_d"], p["psi_d"])
 
 
 def variant_metrics(res, p):

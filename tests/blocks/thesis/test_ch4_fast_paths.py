@@ -121,3 +121,26 @@ def test_clip_is_np_clip():
         hi = lo + RNG.uniform(0, 1, size=6)
         want = np.clip(x, lo, hi)
         assert _clip(x, lo, hi) is x and np.array_equal(x, want)
+
+
+@pytest.mark.parametrize("reverse", [False, True])
+def test_formation_errors_are_formation_error_at_every_sample_to_the_bit(reverse):
+    from blocks.thesis.ch4.error_model import formation_errors
+
+    n = 500
+    q_l, q_f = RNG.normal(size=(n, 3)) * [2, 2, 4], RNG.normal(size=(n, 3)) * [2, 2, 4]
+    u_l = RNG.normal(size=(n, 2)) + [0.3, 0.0]
+    L_d, psi_d = 0.8, -2.1
+    got = formation_errors(q_l, u_l, q_f, L_d, psi_d, reverse=reverse)
+    want = np.array([formation_error(a, b, c, L_d, psi_d, reverse=reverse).e for a, b, c in zip(q_l, u_l, q_f)])
+    assert got.shape == (n, 3) and np.array_equal(got, want)
+
+
+def test_formation_errors_name_the_sample_at_rest():
+    from blocks.thesis.ch4.error_model import formation_errors
+
+    q = np.zeros((3, 3))
+    u = np.array([[0.5, 0.0], [0.0, 0.0], [0.2, 0.1]])  # the leader stopped at sample 1
+    with pytest.raises(ValueError, match=r"desired point is at rest at sample 1 \(q_l=\[0.0, 0.0, 0.0\], "
+                                         r"u_l=\[0.0, 0.0\]\): theta_d and w_d"):
+        formation_errors(q, u, q, 0.5, 0.0)
