@@ -52,13 +52,12 @@ class SymbolicBlock(Block):
         self._cuts = [(p.offset, p.offset + p.size) for p in lay.outputs]
         self.params_values = self.num.p
         self._f, self._g = self._on_first_call("f"), self._on_first_call("g")
+        looped = model.replicas is not None and model.replicas.loop  # numpy arrays of many copies
         if len(lay.inputs) == 1:
             self._flat = lambda u: u[0]
-        elif model.replicas is not None and model.replicas.loop:  # arrays of many copies
-            self._flat = np.concatenate
         else:
-            self._flat = lambda u: [v for ui in u for v in ui]
-        self._u0 = list(model.u0)
+            self._flat = np.concatenate if looped else (lambda u: [v for ui in u for v in ui])
+        self._u0 = np.asarray(model.u0, dtype=float) if looped else list(model.u0)
         if self.n_states and lay.n_outputs == n and not self.feedthrough and self._is_state_output():
             self.outputs_are_states = len(self.outputs) == 1
 
