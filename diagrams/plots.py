@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from .line_thinning import thin_lines
+from .measured_once import measured_once
 
 __all__ = ["figure", "plot_signals", "draw_robot", "save", "plot_loop"]
 
@@ -49,16 +50,8 @@ def _legend_boxes(fig, dpi, legends) -> list:
     return [leg.get_window_extent(renderer) for _, leg in legends]
 
 
-def save(fig, path, dpi: int = 110) -> Path:
-    """Lay ``fig`` out tightly, write it as a PNG and close it.
-
-    The axes' legends are left out of the layout where they lie inside their axes (a "best" place
-    does, if the legend fits), as they then do not change it; their place, searched once (at the
-    PNG's dpi, where the drawing would search it again), is kept for the drawing. The PNG is the
-    one ``tight_layout(); savefig(path, dpi=dpi)`` writes, long time series drawn from their M4
-    samples (:mod:`.line_thinning`: the same pixels, a third of the drawing time)."""
-    path = Path(path)
-    thin_lines(fig, dpi)
+def _lay_out_and_write(fig, path: Path, dpi: int) -> None:
+    """``tight_layout(); savefig(path, dpi=dpi)``, legends inside their axes left out of the layout."""
     legends = [(ax, ax.get_legend()) for ax in fig.axes if ax.get_legend() is not None]
     legends = [(ax, leg) for ax, leg in legends if leg.get_in_layout()]
     for _, leg in legends:
@@ -80,6 +73,21 @@ def save(fig, path, dpi: int = 110) -> Path:
     # (a whole draw without rendering) before drawing it; there is nothing left to lay out
     fig.set_layout_engine(None)
     fig.savefig(path, dpi=dpi)
+
+
+def save(fig, path, dpi: int = 110) -> Path:
+    """Lay ``fig`` out tightly, write it as a PNG and close it.
+
+    The axes' legends are left out of the layout where they lie inside their axes (a "best" place
+    does, if the legend fits), as they then do not change it; their place, searched once (at the
+    PNG's dpi, where the drawing would search it again), is kept for the drawing. The PNG has the
+    pixels ``tight_layout(); savefig(path, dpi=dpi)`` writes, long time series drawn from their M4
+    samples (:mod:`.line_thinning`: the same pixels, a third of the drawing time); ticks and text
+    layouts are computed once per state (:mod:`.measured_once`)."""
+    path = Path(path)
+    thin_lines(fig, dpi)
+    with measured_once(fig):
+        _lay_out_and_write(fig, path, dpi)
     if fig.canvas.manager is not None:  # a pyplot figure: pyplot lets it go
         import matplotlib.pyplot as plt
 
