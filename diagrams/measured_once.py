@@ -68,15 +68,19 @@ def _layout_state(text, renderer) -> tuple | None:
         return None
     fig = text.get_figure(root=True)
     return (type(renderer), getattr(renderer, "dpi", None), None if fig is None else fig.dpi, text.get_text(),
-            tuple(vars(text._fontproperties).items()), text.get_usetex(), text._parse_math, text._linespacing, text._multialignment,
-            text._horizontalalignment, text._verticalalignment, text.get_rotation(), text.get_rotation_mode())
+            tuple(vars(text._fontproperties).items()), text.get_usetex(), text._parse_math, text._linespacing,
+            text._multialignment, text._horizontalalignment, text._verticalalignment, text.get_rotation(),
+            text.get_rotation_mode(), getattr(text, "_features", None), getattr(text, "_language", None))
 
 
 def _memoised_layout(text, renderer):
     state = _layout_state(text, renderer)
+    try:
+        found = None if state is None else _layouts.get(state)
+    except TypeError:  # a font property that cannot be a key (a list, say)
+        state = None
     if state is None:
         return _unmemoised_layout(text, renderer)
-    found = _layouts.get(state)
     if found is None:
         found = _layouts[state] = _unmemoised_layout(text, renderer)
     bbox, lines, box = found
@@ -85,8 +89,8 @@ def _memoised_layout(text, renderer):
 
 @contextmanager
 def measured_once(fig):
-    """Within, ``fig``'s axes compute their ticks and all texts their layout once per state (see
-    the module's docstring); on leaving, matplotlib is as it was."""
+    """Within, ``fig``'s (2-D) axes compute their ticks and all texts their layout once per state
+    (see the module's docstring); on leaving, matplotlib is as it was."""
     global _active, _unmemoised_layout
     from matplotlib.text import Text
 
@@ -95,7 +99,8 @@ def measured_once(fig):
             _unmemoised_layout = Text._get_layout
             Text._get_layout = _memoised_layout
         _active += 1
-    axes = [axis for ax in fig.axes for axis in ax._axis_map.values()]
+    # 2-D axes only: a 3-D axis places its ticks itself when drawn, after asking for them
+    axes = [axis for ax in fig.axes if ax.name == "rectilinear" for axis in ax._axis_map.values()]
     for axis in axes:
         axis._update_ticks = _memoised_ticks(axis)
     try:

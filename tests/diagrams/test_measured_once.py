@@ -132,3 +132,20 @@ def test_matplotlib_is_as_it_was_after_nested_contexts_and_an_error():
             1 / 0
     assert Text._get_layout is layout
     assert all("_update_ticks" not in vars(axis) for f in (fig, other) for ax in f.axes for axis in ax._axis_map.values())
+
+
+def test_a_3d_axes_is_left_to_place_its_ticks_itself(tmp_path):
+    def cube():
+        fig, _ = figure(1, 1, size=(3.0, 3.0))
+        fig.delaxes(fig.axes[0])
+        ax = fig.add_subplot(projection="3d")
+        ax.plot([0, 1, 2], [0, 2, 1], [1, 0, 2])
+        return fig, ax
+
+    ours, ax = cube()
+    with measured_once(ours):
+        assert all("_update_ticks" not in vars(axis) for axis in ax._axis_map.values())
+        ours.savefig(tmp_path / "ours.png", dpi=60)
+    theirs, _ = cube()
+    theirs.savefig(tmp_path / "theirs.png", dpi=60)
+    np.testing.assert_array_equal(pixels(tmp_path / "ours.png"), pixels(tmp_path / "theirs.png"))
