@@ -56,7 +56,8 @@ def _memoised_ticks(axis):
                 vars(ticker).update(left)
             return list(last[1])
         ticks = compute()  # the state it leaves (the first call makes the lists of ticks)
-        last[:] = [_tick_state(axis), list(ticks), [dict(vars(ticker)) for ticker in _tickers(axis)]]
+        if all(hasattr(ticker, "__dict__") for ticker in _tickers(axis)):  # else not remembered
+            last[:] = [_tick_state(axis), list(ticks), [dict(vars(ticker)) for ticker in _tickers(axis)]]
         return ticks
 
     return update_ticks
