@@ -59,7 +59,7 @@ def test_ticks_and_layouts_are_computed_once_per_state(counted):
         fig.canvas.draw()  # once per axis at the places the layout gave them, the texts laid out at 100 dpi already not
         first = dict(counted)
         assert first["ticks"] == 12
-        fig.canvas.draw()  # nothing changed since: nothing computed again but the wrapped text (its lines depend on its place)
+        fig.canvas.draw()  # nothing changed: nothing computed again but the wrapped text (placed lines)
         assert counted["ticks"] == first["ticks"] and counted["layouts"] == first["layouts"] + 1
         fig.axes[0].set_xlim(0, 5)  # the shared x axes' ticks are computed again, the y axes' not
         fig.canvas.draw()
@@ -131,7 +131,8 @@ def test_matplotlib_is_as_it_was_after_nested_contexts_and_an_error():
             assert Text._get_layout is not layout  # the outer one still open
             1 / 0
     assert Text._get_layout is layout
-    assert all("_update_ticks" not in vars(axis) for f in (fig, other) for ax in f.axes for axis in ax._axis_map.values())
+    axes = [axis for f in (fig, other) for ax in f.axes for axis in ax._axis_map.values()]
+    assert all("_update_ticks" not in vars(axis) for axis in axes)
 
 
 def test_a_3d_axes_is_left_to_place_its_ticks_itself(tmp_path):
