@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from .line_thinning import thin_lines
+from .measured_once import measured_once
 
 __all__ = ["figure", "plot_signals", "draw_robot", "save", "plot_loop"]
 
@@ -21,6 +22,10 @@ def figure(rows: int = 1, cols: int = 1, size=(7.0, 4.0), **kw):
     FigureCanvasAgg(fig)
     return fig, fig.subplots(rows, cols, squeeze=False, **kw)
 
+
+# zlib's fastest level: the same pixels, written in 60 % of the time of the default (6) for
+# files 14 % larger (the 29 thesis figures: 0.63 s against 1.03 s, 2.2 MB against 1.95 MB)
+_PNG_COMPRESSION = 1
 
 _SUBPLOT_PARAMETERS = ("left", "bottom", "right", "top", "wspace", "hspace")
 
@@ -49,16 +54,8 @@ def _legend_boxes(fig, dpi, legends) -> list:
     return [leg.get_window_extent(renderer) for _, leg in legends]
 
 
-def save(fig, path, dpi: int = 110) -> Path:
-    """Lay ``fig`` out tightly, write it as a PNG and close it.
-
-    The axes' legends are left out of the layout where they lie inside their axes (a "best" place
-    does, if the legend fits), as they then do not change it; their place, searched once (at the
-    PNG's dpi, where the drawing would search it again), is kept for the drawing. The PNG is the
-    one ``tight_layout(); savefig(path, dpi=dpi)`` writes, long time series drawn from their M4
-    samples (:mod:`.line_thinning`: the same pixels, a third of the drawing time)."""
-    path = Path(path)
-    thin_lines(fig, dpi)
+def _lay_out_and_write(fig, path: Path, dpi: int) -> None:
+    """``tight_layout(); savefig(path, dpi=dpi)``, legends inside their axes left out of the layout."""
     legends = [(ax, ax.get_legend()) for ax in fig.axes if ax.get_legend() is not None]
     legends = [(ax, leg) for ax, leg in legends if leg.get_in_layout()]
     for _, leg in legends:
@@ -79,7 +76,23 @@ def save(fig, path, dpi: int = 110) -> Path:
     # tight_layout leaves a placeholder layout engine, for which savefig would lay the figure out
     # (a whole draw without rendering) before drawing it; there is nothing left to lay out
     fig.set_layout_engine(None)
-    fig.savefig(path, dpi=dpi)
+    fig.savefig(path, dpi=dpi, pil_kwargs={"compress_level": _PNG_COMPRESSION})
+
+
+def save(fig, path, dpi: int = 110) -> Path:
+    """Lay ``fig`` out tightly, write it as a PNG and close it.
+
+    The axes' legends are left out of the layout where they lie inside their axes (a "best" place
+    does, if the legend fits), as they then do not change it; their place, searched once (at the
+    PNG's dpi, where the drawing would search it again), is kept for the drawing. The PNG has the
+    pixels ``tight_layout(); savefig(path, dpi=dpi)`` writes, long time series drawn from their M4
+    samples (:mod:`.line_thinning`: the same pixels, a third of the drawing time); ticks and text
+    layouts are computed once per state (:mod:`.measured_once`), the PNG compressed at zlib's
+    fastest level."""
+    path = Path(path)
+    thin_lines(fig, dpi)
+    with measured_once(fig):
+        _lay_out_and_write(fig, path, dpi)
     if fig.canvas.manager is not None:  # a pyplot figure: pyplot lets it go
         import matplotlib.pyplot as plt
 
