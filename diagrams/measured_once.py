@@ -24,10 +24,18 @@ _layouts: dict = {}
 _unmemoised_layout = None
 
 
+def _root_figure(artist):
+    """The figure ``artist`` is drawn in (``get_figure(root=True)`` from matplotlib 3.10 on)."""
+    try:
+        return artist.get_figure(root=True)
+    except TypeError:  # before 3.10 an artist has one figure
+        return artist.figure
+
+
 def _tick_state(axis) -> tuple:
     """What ``axis._update_ticks()`` reads, the lists of ticks it fills (its own making of ticks
     only lengthens them) by identity."""
-    fig = axis.get_figure(root=True)
+    fig = _root_figure(axis)
     major, minor = axis.major, axis.minor
     measured = getattr(major.locator, "axis", None)
     measured_box = measured.axes.bbox.bounds if getattr(measured, "axes", None) is not None else None
@@ -50,7 +58,10 @@ def _memoised_ticks(axis):
     last = []
 
     def update_ticks():
-        state = _tick_state(axis)
+        try:
+            state = _tick_state(axis)
+        except AttributeError:  # a matplotlib whose axes keep other attributes: no memory
+            return compute()
         if last and last[0] == state:
             for ticker, left in zip(_tickers(axis), last[2]):
                 vars(ticker).update(left)
@@ -67,7 +78,7 @@ def _layout_state(text, renderer) -> tuple | None:
     """What ``Text._get_layout`` reads; None for wrapped text (its lines depend on its place)."""
     if text.get_wrap():
         return None
-    fig = text.get_figure(root=True)
+    fig = _root_figure(text)
     return (type(renderer), getattr(renderer, "dpi", None), None if fig is None else fig.dpi, text.get_text(),
             tuple(vars(text._fontproperties).items()), text.get_usetex(), text._parse_math, text._linespacing,
             text._multialignment, text._horizontalalignment, text._verticalalignment, text.get_rotation(),
@@ -75,10 +86,12 @@ def _layout_state(text, renderer) -> tuple | None:
 
 
 def _memoised_layout(text, renderer):
-    state = _layout_state(text, renderer)
     try:
+        state = _layout_state(text, renderer)
         found = None if state is None else _layouts.get(state)
     except TypeError:  # a font property that cannot be a key (a list, say)
+        state = None
+    except AttributeError:  # a matplotlib whose texts keep other attributes: no memory
         state = None
     if state is None:
         return _unmemoised_layout(text, renderer)
@@ -96,12 +109,13 @@ def measured_once(fig):
     from matplotlib.text import Text
 
     with _lock:
-        if _active == 0:
+        if _active == 0 and hasattr(Text, "_get_layout"):  # (else a matplotlib without it: no memory)
             _unmemoised_layout = Text._get_layout
             Text._get_layout = _memoised_layout
         _active += 1
     # 2-D axes only: a 3-D axis places its ticks itself when drawn, after asking for them
-    axes = [axis for ax in fig.axes if ax.name == "rectilinear" for axis in ax._axis_map.values()]
+    axes = [axis for ax in fig.axes if ax.name == "rectilinear" for axis in getattr(ax, "_axis_map", {}).values()
+            if hasattr(axis, "_update_ticks")]  # (matplotlib's own names; without them, no memory)
     for axis in axes:
         axis._update_ticks = _memoised_ticks(axis)
     try:
@@ -111,6 +125,7 @@ def measured_once(fig):
             del axis._update_ticks
         with _lock:
             _active -= 1
-            if _active == 0:
+            if _active == 0 and _unmemoised_layout is not None:
                 Text._get_layout = _unmemoised_layout
+                _unmemoised_layout = None
                 _layouts.clear()

@@ -150,3 +150,35 @@ def test_a_3d_axes_is_left_to_place_its_ticks_itself(tmp_path):
     theirs, _ = cube()
     theirs.savefig(tmp_path / "theirs.png", dpi=60)
     np.testing.assert_array_equal(pixels(tmp_path / "ours.png"), pixels(tmp_path / "theirs.png"))
+
+
+def test_a_matplotlib_whose_internals_differ_draws_without_the_memo(tmp_path, monkeypatch):
+    """The memo reads matplotlib's private attributes; where a version keeps others (AttributeError
+    when the state is read), every ask is computed as without it: the same pixels, no error."""
+    import diagrams.measured_once as memo
+
+    def missing(*args):
+        raise AttributeError("'Text' object has no attribute '_linespacing'")
+
+    monkeypatch.setattr(memo, "_tick_state", missing)
+    monkeypatch.setattr(memo, "_layout_state", missing)
+    ours, theirs = stacked(), stacked()
+    with measured_once(ours):
+        ours.tight_layout()
+        ours.savefig(tmp_path / "ours.png", dpi=110)
+    theirs.tight_layout()
+    theirs.savefig(tmp_path / "theirs.png", dpi=110)
+    np.testing.assert_array_equal(pixels(tmp_path / "ours.png"), pixels(tmp_path / "theirs.png"))
+    assert not memo._layouts  # nothing was remembered
+
+
+def test_an_artist_before_matplotlib_3_10_has_one_figure():
+    from diagrams.measured_once import _root_figure
+
+    class Old:  # get_figure() without root=, as before 3.10
+        figure = "the figure"
+
+        def get_figure(self):
+            return self.figure
+
+    assert _root_figure(Old()) == "the figure"
