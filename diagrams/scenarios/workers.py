@@ -27,13 +27,13 @@ __all__ = ["run_one", "run_parallel", "longest_first", "default_jobs", "COST", "
 
 
 #: Seconds each thesis scenario took in a serial ``reproduce`` on this project's 2-core machine
-#: (2026-12-21), by backend ("auto" counts as "c"): the pool starts the longest first, so that the
-#: last to finish is a short one. Only the order depends on it, never a result; a scenario not
-#: listed counts 0 (started last).
-COST = {"c": {"thesis.ch3.hexagon": 6.6, "thesis.ch3.scale": 6.4, "thesis.ch4.comparison": 3.4,
-              "thesis.ch4.figure_eight": 3.1, "thesis.ch2.comparison": 2.3, "thesis.ch2.triangle": 1.6},
-        "python": {"thesis.ch3.hexagon": 20.2, "thesis.ch2.comparison": 17.4, "thesis.ch2.triangle": 15.5,
-                   "thesis.ch3.scale": 14.7, "thesis.ch4.comparison": 5.5, "thesis.ch4.figure_eight": 2.2}}
+#: (2026-12-21, the mean of two alternated runs), by backend ("auto" counts as "c"): the pool starts
+#: the longest first, so that the last to finish is a short one. Only the order depends on it, never
+#: a result; a scenario not listed counts 0 (started last).
+COST = {"c": {"thesis.ch3.hexagon": 5.3, "thesis.ch3.scale": 3.4, "thesis.ch2.comparison": 2.1,
+              "thesis.ch4.comparison": 2.0, "thesis.ch2.triangle": 1.8, "thesis.ch4.figure_eight": 1.3},
+        "python": {"thesis.ch3.hexagon": 17.4, "thesis.ch2.comparison": 15.4, "thesis.ch2.triangle": 15.3,
+                   "thesis.ch3.scale": 6.1, "thesis.ch4.figure_eight": 2.8, "thesis.ch4.comparison": 2.6}}
 
 
 def longest_first(names, backend: str = "auto") -> list[str]:
