@@ -111,7 +111,8 @@ def pixels(path):
     return np.asarray(Image.open(path).convert("RGBA"))
 
 
-def test_the_drawing_is_the_one_without_the_memo(tmp_path):
+def same_drawing_with_and_without_the_memo(tmp_path):
+    """Two stacked figures, laid out and written, one within the memo: the same pixels."""
     ours, theirs = stacked(), stacked()
     with measured_once(ours):
         ours.tight_layout()
@@ -119,6 +120,10 @@ def test_the_drawing_is_the_one_without_the_memo(tmp_path):
     theirs.tight_layout()
     theirs.savefig(tmp_path / "theirs.png", dpi=110)
     np.testing.assert_array_equal(pixels(tmp_path / "ours.png"), pixels(tmp_path / "theirs.png"))
+
+
+def test_the_drawing_is_the_one_without_the_memo(tmp_path):
+    same_drawing_with_and_without_the_memo(tmp_path)
 
 
 def test_matplotlib_is_as_it_was_after_nested_contexts_and_an_error():
@@ -162,13 +167,7 @@ def test_a_matplotlib_whose_internals_differ_draws_without_the_memo(tmp_path, mo
 
     monkeypatch.setattr(memo, "_tick_state", missing)
     monkeypatch.setattr(memo, "_layout_state", missing)
-    ours, theirs = stacked(), stacked()
-    with measured_once(ours):
-        ours.tight_layout()
-        ours.savefig(tmp_path / "ours.png", dpi=110)
-    theirs.tight_layout()
-    theirs.savefig(tmp_path / "theirs.png", dpi=110)
-    np.testing.assert_array_equal(pixels(tmp_path / "ours.png"), pixels(tmp_path / "theirs.png"))
+    same_drawing_with_and_without_the_memo(tmp_path)
     assert not memo._layouts  # nothing was remembered
 
 
