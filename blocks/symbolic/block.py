@@ -72,7 +72,8 @@ class SymbolicBlock(Block):
         (``model.replicas``) are evaluated on numpy arrays of the copies."""
         def first(*args):
             reps = self.model.replicas
-            fn = reps.function(which) if reps is not None and reps.loop else self.model.function(which, self.num.backend)
+            looped = reps is not None and reps.loop
+            fn = reps.function(which) if looped else self.model.function(which, self.num.backend)
             setattr(self, f"_{which}", fn)
             return fn(*args)
         return first

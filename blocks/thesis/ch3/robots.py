@@ -163,8 +163,8 @@ def _axis_index(name: str, i: int) -> str:
 
 def double_integrators_model(n: int, loop: bool | None = None) -> SymbolicPlant:
     """(3.9) for N robots: :func:`one_double_integrator` replicated; states ``[z (2N), v (2N)]``."""
-    return _replicated(one_double_integrator, n, loop, f"double_integrators_{n}", f"{n} double integrators, thesis eq. (3.9)",
-                       groups=((STATES, (2, 2)),), index_name=_axis_index)
+    return _replicated(one_double_integrator, n, loop, f"double_integrators_{n}",
+                       f"{n} double integrators, thesis eq. (3.9)", groups=((STATES, (2, 2)),), index_name=_axis_index)
 
 
 class DynamicRobots(SymbolicBlock):

@@ -62,7 +62,8 @@ def test_dynamic_robots_are_3_4_and_3_5(seed):
         dnu, dw = dx[3 * N:4 * N], dx[4 * N:]
         # H dU/dt + sigma, sigma (3.7) = d/dt H at fixed U
         got = np.stack([c * dnu - p.d * s * dw, s * dnu + p.d * c * dw], -1)
-        sigma = np.stack([-U[:, 0] * U[:, 1] * s - p.d * U[:, 1] ** 2 * c, U[:, 0] * U[:, 1] * c - p.d * U[:, 1] ** 2 * s], -1)
+        nu, w = U[:, 0], U[:, 1]
+        sigma = np.stack([-nu * w * s - p.d * w ** 2 * c, nu * w * c - p.d * w ** 2 * s], -1)
         np.testing.assert_allclose(got + sigma, acc, rtol=1e-9, atol=1e-9 * np.abs(acc).max())
         z_out, v_out, body = blk.compute_outputs(0, x, None)
         assert np.array_equal(np.asarray(z_out, float), z.ravel())
@@ -82,7 +83,8 @@ def test_looped_robots_are_the_written_out_ones(seed):
     for written, loop, nx, sizes in pairs:
         x = rng.normal(size=nx)
         u = tuple(rng.normal(size=k) for k in sizes)
-        pairs = list(zip(loop.compute_outputs(0, x if nx else None, u), written.compute_outputs(0, x if nx else None, u)))
+        state = x if nx else None
+        pairs = list(zip(loop.compute_outputs(0, state, u), written.compute_outputs(0, state, u)))
         if nx:
             pairs.append((loop.derivatives(0, x, u), written.derivatives(0, x, u)))
         for a, b in pairs:  # the same expressions; their common subexpressions may be grouped otherwise
