@@ -4,18 +4,15 @@
   path and builds no model (its graph coupling makes the model O(N^2) sympy work: see the numbers
   in README, "Notes on the thesis", chapter 3), and the robot blocks, whose copies are independent,
   are evaluated as one loop over the robots (:mod:`.robots`); :func:`wants_equations` decides.
-* :func:`indexed`: the per-robot copies ``name_1 .. name_N`` of a symbol.
 * :func:`declared_ports`: a symbolic block's ports re-declared with the block's own
   descriptions and port units, keeping the feedthrough its model derived.
 """
 
 from __future__ import annotations
 
-import sympy as sp
-
 from ...core import Port
 
-__all__ = ["SYMBOLIC_MAX_ROBOTS", "wants_equations", "indexed", "declared_ports"]
+__all__ = ["SYMBOLIC_MAX_ROBOTS", "wants_equations", "declared_ports"]
 
 SYMBOLIC_MAX_ROBOTS = 20
 """Largest N for which the chapter-3 controller is built from its equations (else numpy) and the
@@ -23,14 +20,9 @@ robots' copies are written out (else a loop over the robots)."""
 
 
 def wants_equations(n: int) -> bool:
-    """True when a block of ``n`` robots is built from its equations (n <= SYMBOLIC_MAX_ROBOTS)."""
+    """True when the controller of ``n`` robots is built from its equations and their robots' copies
+    are written out (n <= SYMBOLIC_MAX_ROBOTS)."""
     return n <= SYMBOLIC_MAX_ROBOTS
-
-
-def indexed(name: str, n: int, **assumptions) -> list[sp.Symbol]:
-    """``[name_1, ..., name_n]`` (real by default)."""
-    assumptions.setdefault("real", True)
-    return [sp.Symbol(f"{name}_{i + 1}", **assumptions) for i in range(n)]
 
 
 def declared_ports(block, inputs: list[Port], outputs: list[Port], keep_feedthrough: bool = True) -> None:
