@@ -34,6 +34,7 @@ from ...core import Port, check_parameter
 from ...robots.dynamics import RobotParameters
 from ...robots.models import dynamic_robot
 from ...symbolic import Input, Output, State, SymbolicBlock, SymbolicPlant
+from ...symbolic.derivation_cache import kept
 from ...symbolic.replicate import STATES, replicate
 from .equations import declared_ports, wants_equations
 from .signals import network_signal, robot_count
@@ -109,13 +110,9 @@ def dynamic_robots_model(n: int, loop: bool | None = None) -> SymbolicPlant:
                        groups=((STATES, (2, 1, 1, 1)), ("body", (1, 1, 1))))
 
 
-@functools.cache
-def one_input_transformation() -> SymbolicPlant:
-    """(3.8) for one robot, ``tau = G^{-1}(u - sigma)`` with ``G tau + sigma`` the head acceleration
-    of :func:`~blocks.robots.models.dynamic_robot` at ``Delta = 0``: ``G = H P`` (3.6), ``H`` the
-    head Jacobian (3.5), ``P = Mbar^{-1} Bbar`` the torque gain of (3.4), ``sigma = dH/dt U`` (3.7),
-    all read off the model's expressions. Inputs ``u`` (``[u_x, u_y]``), ``body``
-    (``[theta, nu, omega]``); output ``tau``."""
+def _torques_for(a) -> list:
+    """``tau = (H P)^{-1} (a - sigma)`` (3.8) for the head acceleration ``a``, derived from
+    :func:`_one_robot` (see :func:`one_input_transformation`)."""
     one, head, acc = _one_robot()
     x, y, th0, v0, w0 = one.state_symbols
     tau = sp.Matrix(one.input_symbols[:2])
@@ -124,9 +121,21 @@ def one_input_transformation() -> SymbolicPlant:
     P = f[3:5, :].jacobian(tau)  # Mbar^{-1} Bbar (3.4), so G = H P (3.6)
     sigma = acc.xreplace({s: 0 for s in one.input_symbols})  # dH/dt U (3.7)
     Hinv = (H.adjugate() / sp.trigsimp(H.det())).applyfunc(sp.trigsimp)
-    a = sp.Matrix(sp.symbols("a_x a_y", real=True))
-    body_acc = (Hinv * (a - sigma)).applyfunc(lambda e: sp.trigsimp(sp.expand(e)))  # [a_nu, a_w]
-    sol = P.inv().applyfunc(sp.factor) * body_acc  # tau = (H P)^{-1} (u - sigma)   (3.8)
+    body_acc = (Hinv * (sp.Matrix(a) - sigma)).applyfunc(lambda e: sp.trigsimp(sp.expand(e)))  # [a_nu, a_w]
+    return list(P.inv().applyfunc(sp.factor) * body_acc)  # tau = (H P)^{-1} (u - sigma)   (3.8)
+
+
+@functools.cache
+def one_input_transformation() -> SymbolicPlant:
+    """(3.8) for one robot, ``tau = G^{-1}(u - sigma)`` with ``G tau + sigma`` the head acceleration
+    of :func:`~blocks.robots.models.dynamic_robot` at ``Delta = 0``: ``G = H P`` (3.6), ``H`` the
+    head Jacobian (3.5), ``P = Mbar^{-1} Bbar`` the torque gain of (3.4), ``sigma = dH/dt U`` (3.7),
+    all read off the model's expressions. Inputs ``u`` (``[u_x, u_y]``), ``body``
+    (``[theta, nu, omega]``); output ``tau``."""
+    one = _one_robot()[0]
+    th0, v0, w0 = one.state_symbols[2:]
+    a = sp.symbols("a_x a_y", real=True)
+    sol = kept("chapter3.input_transformation", lambda: _torques_for(a))  # trigsimp: 0.6 s; read: 2 ms
     ux, uy, nu, om = sp.symbols("u_x u_y nu omega", real=True)
     sub = {a[0]: ux, a[1]: uy, v0: nu, w0: om}
     return SymbolicPlant(
