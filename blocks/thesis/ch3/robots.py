@@ -135,7 +135,7 @@ def one_input_transformation() -> SymbolicPlant:
     one = _one_robot()[0]
     th0, v0, w0 = one.state_symbols[2:]
     a = sp.symbols("a_x a_y", real=True)
-    sol = kept("chapter3.input_transformation", lambda: _torques_for(a))  # trigsimp: 0.6 s; read: 2 ms
+    sol = kept("chapter3.input_transformation", lambda: _torques_for(a))  # trigsimp: 0.4-0.6 s; read: 75 ms
     ux, uy, nu, om = sp.symbols("u_x u_y nu omega", real=True)
     sub = {a[0]: ux, a[1]: uy, v0: nu, w0: om}
     return SymbolicPlant(
