@@ -52,12 +52,12 @@ class SymbolicBlock(Block):
         self._cuts = [(p.offset, p.offset + p.size) for p in lay.outputs]
         self.params_values = self.num.p
         self._f, self._g = self._on_first_call("f"), self._on_first_call("g")
-        looped = model.replicas is not None and model.replicas.loop  # numpy arrays of many copies
+        self._looped = model.replicas is not None and model.replicas.loop  # numpy arrays of many copies
         if len(lay.inputs) == 1:
             self._flat = lambda u: u[0]
         else:
-            self._flat = np.concatenate if looped else (lambda u: [v for ui in u for v in ui])
-        self._u0 = np.asarray(model.u0, dtype=float) if looped else list(model.u0)
+            self._flat = np.concatenate if self._looped else (lambda u: [v for ui in u for v in ui])
+        self._u0 = np.asarray(model.u0, dtype=float) if self._looped else list(model.u0)
         if self.n_states and lay.n_outputs == n and not self.feedthrough and self._is_state_output():
             self.outputs_are_states = len(self.outputs) == 1
 
@@ -71,9 +71,8 @@ class SymbolicBlock(Block):
         first call (lambdify costs time a run on the C backend never needs). The n copies of one model
         (``model.replicas``) are evaluated on numpy arrays of the copies."""
         def first(*args):
-            reps = self.model.replicas
-            looped = reps is not None and reps.loop
-            fn = reps.function(which) if looped else self.model.function(which, self.num.backend)
+            model = self.model
+            fn = model.replicas.function(which) if self._looped else model.function(which, self.num.backend)
             setattr(self, f"_{which}", fn)
             return fn(*args)
         return first

@@ -9,14 +9,13 @@ text reads back as the same expressions; a file that cannot be read is derived a
 
 from __future__ import annotations
 
-import hashlib
 from functools import cache
 from pathlib import Path
 from typing import Callable, Sequence
 
 import sympy as sp
 
-from .disk_cache import cache_dir, write_atomically
+from .disk_cache import cache_dir, digest, source_version, write_atomically
 
 __all__ = ["kept"]
 
@@ -24,10 +23,7 @@ __all__ = ["kept"]
 @cache
 def _code_version() -> str:
     """sympy's version and the text of every module of ``blocks``."""
-    root = Path(__file__).parents[1]
-    texts = [sp.__version__] + [f"{p.relative_to(root)}\0{p.read_text(encoding='utf-8')}"
-                                for p in sorted(root.rglob("*.py"))]
-    return hashlib.blake2b("\0".join(texts).encode(), digest_size=16).hexdigest()
+    return source_version(Path(__file__).parents[1], "**/*.py", sp.__version__)
 
 
 @cache
@@ -50,7 +46,7 @@ def _read(text: str) -> tuple:
 
 def kept(name: str, derive: Callable[[], Sequence[sp.Basic]]) -> tuple:
     """The expressions ``derive()`` gives, read from the cache where a process derived them before."""
-    key = hashlib.blake2b(f"{name}\0{_code_version()}".encode(), digest_size=16).hexdigest()
+    key = digest(f"{name}\0{_code_version()}")
     path = cache_dir("derivations") / f"{key}.txt"
     try:
         return _read(path.read_text(encoding="utf-8"))

@@ -4,11 +4,12 @@ statements of the models' expressions), and how a file is put there: written who
 
 from __future__ import annotations
 
+import hashlib
 import os
 import tempfile
 from pathlib import Path
 
-__all__ = ["cache_dir", "write_atomically"]
+__all__ = ["cache_dir", "write_atomically", "digest", "source_version"]
 
 
 def cache_dir(sub: str | None = None) -> Path:
@@ -31,3 +32,16 @@ def write_atomically(target: Path, data: bytes) -> None:
     except BaseException:
         os.unlink(partial)
         raise
+
+
+def digest(text: str) -> str:
+    """A short hex digest of ``text``: the cache's file names."""
+    return hashlib.blake2b(text.encode(), digest_size=16).hexdigest()
+
+
+def source_version(root: Path, pattern: str, *extra: str) -> str:
+    """The digest of ``extra`` (a library's version, say) and the text of the files ``root.glob(pattern)``
+    gives (each with its path below ``root``): a changed source is a new key."""
+    files = sorted(root.glob(pattern))
+    texts = list(extra) + [f"{p.relative_to(root)}\0{p.read_text(encoding='utf-8')}" for p in files]
+    return digest("\0".join(texts))

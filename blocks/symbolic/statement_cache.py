@@ -18,7 +18,6 @@ read is derived again.
 
 from __future__ import annotations
 
-import hashlib
 import json
 from functools import cache
 from pathlib import Path
@@ -26,13 +25,9 @@ from typing import Callable, Sequence
 
 import sympy as sp
 
-from .disk_cache import cache_dir, write_atomically
+from .disk_cache import cache_dir, digest as _digest, source_version, write_atomically
 
 __all__ = ["fingerprint", "cached"]
-
-
-def _digest(text: str) -> str:
-    return hashlib.blake2b(text.encode(), digest_size=16).hexdigest()
 
 
 def fingerprint(exprs: Sequence[sp.Basic]) -> list[str]:
@@ -55,9 +50,7 @@ def fingerprint(exprs: Sequence[sp.Basic]) -> list[str]:
 @cache
 def _code_version() -> str:
     """sympy's version and the text of this package's modules (the printer, the functions it prints)."""
-    here = Path(__file__).parent
-    texts = [sp.__version__] + [p.read_text(encoding="utf-8") for p in sorted(here.glob("*.py"))]
-    return _digest("\0".join(texts))
+    return source_version(Path(__file__).parent, "*.py", sp.__version__)
 
 
 def cached(exprs: Sequence[sp.Basic], options: tuple, derive: Callable[[], list[str]]) -> list[str]:
