@@ -122,3 +122,32 @@ def test_a_dense_state_space_has_the_bits_of_python_on_the_c_backend(d):
         return dg
 
     _same_bits(simulate(diagram(), 0.5, 0.01, backend="python"), simulate(diagram(), 0.5, 0.01, backend="c"))
+
+
+# A loop behind a delay, beside a fused run with an integrator: the C backend's stages solve the loop, Python's do not;
+# the loop's solver starts from its last solution, so the extra solves leave other bits.
+@needs_cc
+@pytest.mark.xfail(strict=True, reason="diagrams/engine/stages.upstream follows every input of a block, also those "
+                                       "no output depends on (a TransportDelay's): the C stage, grown to its fused run "
+                                       "(codegen.with_runs), solves the loop behind the delay at every stage")
+def test_a_loop_behind_a_delay_has_the_bits_of_python_on_the_c_backend():
+    import warnings
+
+    from blocks import Integrator, Sum, TransportDelay
+    from diagrams import AlgebraicLoopWarning
+
+    def diagram():
+        d = Diagram()
+        d.add("s", Sum("++"))
+        d.add("k", Gain(0.005))
+        d.add("td", TransportDelay(0.005, 0.07))
+        d.add("g", Gain(1.0))
+        d.add("i", Integrator(-0.085))
+        for src, dst in (("td.y", "s.u1"), ("k.y", "s.u2"), ("s.y", "k.u"), ("k.y", "td.u"), ("td.y", "g.u"),
+                         ("i.y", "i.u")):
+            d.connect(src, dst)
+        return d
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AlgebraicLoopWarning)
+        _same_bits(simulate(diagram(), 0.1, 0.005, backend="python"), simulate(diagram(), 0.1, 0.005, backend="c"))
