@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from blocks import Block, Constant, Gain, Port, RateLimiter
+from blocks import Block, Constant, Gain, Integrator, Port, RateLimiter
 from blocks.symbolic import Input, Output, State, SymbolicBlock, SymbolicParameter, SymbolicPlant
 from diagrams import Diagram, simulate
 from diagrams.engine.native import find_compiler
@@ -151,3 +151,42 @@ def test_a_loop_behind_a_delay_has_the_bits_of_python_on_the_c_backend():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", AlgebraicLoopWarning)
         _same_bits(simulate(diagram(), 0.1, 0.005, backend="python"), simulate(diagram(), 0.1, 0.005, backend="c"))
+
+
+def _decay():
+    x, a = sp.symbols("x a")
+    return SymbolicPlant("decay", "x' = -a x", states=[State(x, 1.0)], outputs=[Output("y", [x])],
+                         parameters=[SymbolicParameter(a, 2.0)], derivatives=[-a * x])
+
+
+# linearize of a block with equations and no inputs: its exact dg/du, of no columns, is reshaped to (-1, 0).
+@pytest.mark.xfail(strict=True, reason="diagrams/analysis/model.block_jacobians reshapes a PlantBlock's empty "
+                                       "Jacobians with -1 (numpy cannot infer it from a size of 0)")
+def test_linearize_takes_a_block_with_equations_and_no_inputs():
+    from diagrams import linearize
+
+    d = Diagram()
+    d.add("p", SymbolicBlock(_decay()))
+    d.add("g", Gain(3.0))
+    d.expose_input("r", "g.u")
+    d.expose_output("y", "p.y")
+    d.expose_output("z", "g.y")
+    sys = linearize(d)
+    assert np.array_equal(sys.A, [[-2.0]]) and np.array_equal(sys.B, [[0.0]])
+    assert np.array_equal(sys.C, [[1.0], [0.0]]) and np.array_equal(sys.D, [[0.0], [3.0]])
+
+
+# linearize of a diagram without exposed inputs: B and D have no columns, which python-control's ss() squashes.
+@pytest.mark.xfail(strict=True, reason="diagrams/analysis/linearize passes B, D of shape (n, 0), (p, 0) to control.ss "
+                                       "without the input count: python-control reads them as (0, 0) and refuses")
+def test_linearize_takes_a_diagram_without_exposed_inputs():
+    from diagrams import linearize
+
+    d = Diagram()
+    d.add("c", Constant(1.0))
+    d.add("i", Integrator())
+    d.connect("c.y", "i.u")
+    d.expose_output("y", "i.y")
+    sys = linearize(d)
+    assert (sys.nstates, sys.ninputs, sys.noutputs) == (1, 0, 1)
+    assert np.array_equal(sys.A, [[0.0]]) and np.array_equal(sys.C, [[1.0]])
