@@ -24,6 +24,8 @@ import warnings
 from hypothesis import Phase, given, settings
 from hypothesis.errors import UnsatisfiedAssumption
 
+from tests.diagrams.random.known_defects import KnownDefect
+
 __all__ = ["main", "kind_of"]
 
 
@@ -45,7 +47,7 @@ def kind_of(exc: BaseException) -> str:
 def census(name: str, prop, examples: int, seed: int | None) -> dict:
     """``{passed, rejected, failures: {kind: count}, first: {kind: (spec source, traceback tail)}}``."""
     strategies, check = prop
-    tally = {"passed": 0, "rejected": 0, "failures": collections.Counter(), "first": {}}
+    tally = {"passed": 0, "rejected": 0, "dodged": collections.Counter(), "failures": collections.Counter(), "first": {}}
 
     @settings(max_examples=examples, database=None, deadline=None, phases=[Phase.generate],
               derandomize=seed is None, suppress_health_check=list(__import__("hypothesis").HealthCheck))
@@ -53,6 +55,9 @@ def census(name: str, prop, examples: int, seed: int | None) -> dict:
     def one(**drawn):
         try:
             check(**drawn)
+        except KnownDefect as known:
+            tally["dodged"][known.name] += 1
+            raise
         except UnsatisfiedAssumption:
             tally["rejected"] += 1
             raise
@@ -76,7 +81,11 @@ def main(argv=None) -> int:
     parser.add_argument("-n", "--examples", type=int, default=200)
     parser.add_argument("--seed", type=int, default=None, help="a random draw from this seed (default: derandomized)")
     parser.add_argument("--json", default=None, help="write the tallies to this file too")
+    parser.add_argument("--no-dodge", action="store_true", help="check the draws known_defects.py assumes away too")
     args = parser.parse_args(argv)
+    if args.no_dodge:
+        from tests.diagrams.random import known_defects
+        known_defects.ACTIVE = False
     os.environ.setdefault("DIAGRAMS_CACHE", tempfile.mkdtemp(prefix="census-cache-"))
     warnings.simplefilter("ignore")
     out = {}
@@ -84,15 +93,18 @@ def main(argv=None) -> int:
         start = time.perf_counter()
         tally = census(name, _property(name), args.examples, args.seed)
         seconds = time.perf_counter() - start
-        drawn = tally["passed"] + tally["rejected"] + sum(tally["failures"].values())
+        dodged = sum(tally["dodged"].values())
+        drawn = tally["passed"] + tally["rejected"] + dodged + sum(tally["failures"].values())
         print(f"\n== {name}: {drawn} drawn in {seconds:.0f} s: {tally['passed']} passed, {tally['rejected']} rejected, "
-              f"{sum(tally['failures'].values())} failed", flush=True)
+              f"{dodged} known defects dodged, {sum(tally['failures'].values())} failed", flush=True)
+        for kind, count in tally["dodged"].most_common():
+            print(f"  {count:6d}  dodged: {kind}")
         for kind, count in tally["failures"].most_common():
             print(f"  {count:6d}  {kind}")
         for kind, (spec, tb) in tally["first"].items():
             print(f"\n-- first of: {kind}\n{spec}\n{tb}")
         out[name] = {"drawn": drawn, "seconds": round(seconds), "passed": tally["passed"],
-                     "rejected": tally["rejected"], "failures": dict(tally["failures"]),
+                     "rejected": tally["rejected"], "dodged": dict(tally["dodged"]), "failures": dict(tally["failures"]),
                      "first": {k: v[0] for k, v in tally["first"].items()}}
         sys.stdout.flush()
     if args.json:

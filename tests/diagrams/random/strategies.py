@@ -146,8 +146,8 @@ class Options:
     subsystems: diagrams in the diagram (to ``depth`` levels);
     expose_inputs: leave some inputs of the top diagram unwired and expose them (``in0``...);
     expose_outputs: expose every output of the top diagram's blocks (``<block>_<port>``);
-    max_blocks: at most this many blocks drawn per (sub)diagram (Constants added for sizes and divisors
-        come on top); time_events: Toggle (time events); records: TransportDelay, whose memory is the
+    max_blocks, min_blocks: how many blocks are drawn in the top diagram (a subsystem: 1 to half the
+        most; Constants added for sizes and divisors come on top); time_events: Toggle (time events); records: TransportDelay, whose memory is the
         inputs at the solver's accepted steps (so its output depends on the steps a solver takes).
     """
 
@@ -164,6 +164,7 @@ class Options:
     expose_inputs: bool = False
     expose_outputs: bool = False
     max_blocks: int = 8
+    min_blocks: int = 1
     time_events: bool = True
     records: bool = True
 
@@ -558,7 +559,8 @@ def _subdiagram(draw, ctx: _Context, name: str, depth: int, top: bool):
     """``(spec, inputs, outputs)`` of one (sub)diagram: its exposed ports as a block sees them."""
     options = ctx.options
     kinds = _kinds(options, depth)
-    n = draw(st.integers(1, options.max_blocks if top else max(1, options.max_blocks // 2)))
+    n = draw(st.integers(options.min_blocks, options.max_blocks) if top else
+             st.integers(1, max(1, options.max_blocks // 2)))
     parts: list[_Part] = []
     sub_inputs = []  # a subsystem's exposed inputs: [(name, size)]
     if not top:
@@ -640,6 +642,11 @@ def diagrams(draw, options: Options = Options()) -> DiagramSpec:
     ctx = _Context(draw, options)
     spec, _, _ = draw(_subdiagram(ctx, "drawn", 0, True))
     return spec
+
+
+def with_inputs(spec: DiagramSpec) -> bool:
+    """Has the diagram a block with inputs (more than sources alone)?"""
+    return any(eval(line, dict(NAMESPACE)).inputs for _, line in spec.leaves())  # noqa: S307
 
 
 def with_options(**changes) -> Options:

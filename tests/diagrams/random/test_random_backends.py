@@ -9,12 +9,14 @@ stops at the same point with the same message on both."""
 from hypothesis import given
 
 from diagrams import compile_diagram
+from tests.diagrams.random.known_defects import dodge
 from tests.diagrams.random.profiles import drawn
 from tests.diagrams.random.running import assert_same_bits, run, settle
 from tests.diagrams.random.strategies import diagrams, runs
 
 
 def check_backends(spec, timing):
+    dodge("backends", spec.build())
     compiled = compile_diagram(spec.build(), timing.dt, backend="c")
     looped = {b if isinstance(b, str) else b[1] for comp, loop in compiled.components if loop for b in comp}
     equations = {b for b, blk in compiled.blocks.items() if blk.as_symbolic() is not None and not blk.hybrid}

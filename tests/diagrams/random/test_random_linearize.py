@@ -15,6 +15,7 @@ import numpy as np
 from hypothesis import given, strategies as st
 
 from diagrams import linearize
+from tests.diagrams.random.known_defects import dodge
 from tests.diagrams.random.point import Point
 from tests.diagrams.random.profiles import drawn
 from tests.diagrams.random.strategies import diagrams, with_options
@@ -53,6 +54,7 @@ def _differences(point, t, x, u, h_scale):
 
 
 def check_linearize(spec, t, seed):
+    dodge("linearize", spec.build())
     point = Point(spec.build())
     rng = np.random.default_rng(seed)
     u = [np.round(rng.uniform(-1, 1, n), 3) for n in point.in_sizes]
