@@ -17,6 +17,7 @@ step's three stages are one C call (``call_rk4_step``, ``templates/rk4_step.c``)
 
 from __future__ import annotations
 
+import itertools
 import re
 import weakref
 from dataclasses import dataclass, field
@@ -26,7 +27,7 @@ import sympy as sp
 
 from blocks.symbolic.ccode import c_statements, c_support, needed_support, render
 
-from ..nodes import block_of
+from ..nodes import Part, block_of, ports_of
 from ..stages import stage_blocks
 
 __all__ = ["FusedSource", "fusable_forms"]
@@ -60,7 +61,7 @@ def python_outputs(compiled, forms: dict) -> set:
     c, found = compiled, set()
     for b in forms:
         blk = c.blocks[b]
-        if blk.n_states and blk.outputs_are_states and len(blk.outputs) == 1 and b not in c.pre:
+        if blk.n_states and blk.outputs_are_states and len(blk.outputs) == 1 and b not in c.parts:
             readers = {db for (db, _), (sb, _) in c.connections.items() if sb == b}
             if not any(r in forms and r not in c.timing for r in readers):
                 found.add(b)
@@ -127,9 +128,19 @@ def _template(model, kind) -> list[str]:
     """The C statements of one part of ``model`` (``kind``: a tuple of output ports, DERIVATIVES or
     UPDATES) in the model's own symbol names and the destinations ``ZT0, ZT1, ...``; printed once
     per model and part (a diagram only renames: its
-    blocks of one model share the work), in the names lambdify prints too (the same operand order)."""
+    blocks of one model share the work), in the names lambdify prints too (the same operand order).
+    Some of the outputs (a :class:`~diagrams.engine.nodes.Part`) are the statements of all of them,
+    pruned to what those need: the common subexpressions of all the outputs, as Python's ``g`` has
+    them (the part's own would group its sums and products otherwise: other roundings)."""
     parts = _TEMPLATES.setdefault(model, {})
     if kind not in parts:
+        every = tuple(p.name for p in model.outputs)
+        if kind not in (DERIVATIVES, UPDATES) and kind != every:
+            sizes = {p.name: len(p.expressions) for p in model.outputs}
+            starts = dict(zip(every, itertools.accumulate([0] + [sizes[n] for n in every])))
+            wanted = [starts[port] + k for port in kind for k in range(sizes[port])]
+            parts[kind] = _pruned(_template(model, every), wanted)
+            return parts[kind]
         if kind == DERIVATIVES:
             exprs = list(model.derivative_expressions)
         elif kind == UPDATES:
@@ -141,6 +152,30 @@ def _template(model, kind) -> list[str]:
         parts[kind] = c_statements([sp.sympify(e) for e in exprs], [f"ZT{j}" for j in range(len(exprs))],
                                        prefix="x", indent="        ") if exprs else []
     return parts[kind]
+
+
+_DESTINATION = re.compile(r"\bZT(\d+)\b")
+
+
+def _pruned(lines: list[str], wanted: list[int]) -> list[str]:
+    """The statements of ``lines`` that the destinations ``ZT<j>`` for ``j`` in ``wanted`` need (their
+    common subexpressions, transitively), those destinations numbered ``ZT0, ZT1, ...`` in that order."""
+    local, target = {}, {}
+    for i, line in enumerate(lines):
+        name = line.split("=", 1)[0].split()[-1]
+        found = _DESTINATION.fullmatch(name)
+        if found:
+            target[int(found.group(1))] = i
+        else:
+            local[name] = i
+    keep, todo = set(), [target[j] for j in wanted]
+    while todo:
+        i = todo.pop()
+        if i not in keep:
+            keep.add(i)
+            todo += [local[n] for n in _IDENT.findall(lines[i].split("=", 1)[1]) if n in local]
+    number = {j: k for k, j in enumerate(wanted)}
+    return [_DESTINATION.sub(lambda m: f"ZT{number[int(m.group(1))]}", lines[i], count=1) for i in sorted(keep)]
 
 
 def _support(model) -> tuple[str, ...]:
@@ -160,6 +195,16 @@ def _places(model, reps) -> tuple:
     flat = lambda ports, size: [(p.name, (e, 0)) for p in ports for e in range(size(p))]
     return ([(i, 0) for i in range(len(model.state_symbols))], flat(model.inputs, lambda p: p.size),
             flat(model.outputs, lambda p: p.size))
+
+
+_UNSAFE = re.compile(r"[^A-Za-z0-9_ .,:;()\[\]{}<>=+/-]")
+
+
+def _comment(text: str) -> str:
+    """``text`` fit for a C comment: a block's and a class's names may hold anything (a ``*/`` ends the
+    comment, ``??/`` is a trigraph, a newline, a non-ASCII letter); every character but letters, digits
+    and plain punctuation (no ``*``, no ``?``) becomes ``_``."""
+    return _UNSAFE.sub("_", text)
 
 
 def _at(base: int, place) -> str:
@@ -228,7 +273,7 @@ class FusedSource:
                        tuple(c.connections[(b, p.name)] for p in c.blocks[b].inputs))
                       for b, form in self.forms.items()),
                 tuple((s.block, s.port, s.size) for s in c.signals), c.n_states,
-                tuple((b, tuple(ports)) for b, ports in c.pre.items()),
+                tuple((b, tuple(parts)) for b, parts in c.parts.items()),
                 None if self.fold_run is None else self.fold_run.index, self.whole,
                 None if self.stage_nodes is None else tuple(self.stage_nodes))
 
@@ -275,9 +320,9 @@ class FusedSource:
         last = next((run for run in reversed(self.runs) if run.blocks & self.stage), None)
         if last is None:
             return None
-        nodes = [comp[0] for comp, _ in self.components]
-        before = {block_of(n) for n in nodes[:nodes.index(last.nodes[0])]}
-        if not all(sig[0] in before for sig in self.derivative_ext):
+        nodes = [n for comp, _ in self.components for n in comp]
+        before = {(block_of(n), p) for n in nodes[:nodes.index(last.nodes[0])] for p in ports_of(self.c.blocks, n)}
+        if not all(sig in before for sig in self.derivative_ext):
             return None
         last.ext += [sig for sig in self.derivative_ext if sig not in last.ext]
         return last
@@ -289,7 +334,7 @@ class FusedSource:
         the last major pass. Then a stage is one C call (``call_stage``), a fixed RK4 step's three
         stages too (``call_rk4_step``). Else None."""
         c, stage = self.c, self.stage
-        if self.whole or not c.n_states or c.cosim_blocks or c.hybrid or c.pre:
+        if self.whole or not c.n_states or c.cosim_blocks or c.hybrid:
             return None
         if not all(b in self.in_runs or b in self.python for b in stage):
             return None
@@ -309,18 +354,14 @@ class FusedSource:
         return ext
 
     def _ports(self, node) -> list[str]:
-        """The output ports a node evaluates: the input-free ones ahead (PRE), the others after."""
-        if isinstance(node, tuple):
-            return list(self.c.pre[node[1]])
-        b = node
-        pre = set(self.c.pre.get(b, ()))
-        return [p.name for p in self.c.blocks[b].outputs if p.name not in pre]
+        """The output ports a node evaluates (all of its block's, or a part's)."""
+        return list(ports_of(self.c.blocks, node))
 
     def _time_only(self, node) -> bool:
         """The node's outputs depend on the time alone: a continuous block without states whose outputs
         read none of its inputs (a reference, a source; the sampled ones keep their hits)."""
         b = block_of(node)
-        if isinstance(node, tuple) or b in self.c.timing or self.forms[b].n_states:
+        if isinstance(node, Part) or b in self.c.timing or self.forms[b].n_states:
             return False
         blk = self.c.blocks[b]
         return not any(blk.output_dependencies(p) for p in self._ports(node))
@@ -366,9 +407,9 @@ class FusedSource:
         body = [_IDENT.sub(lambda m: names.get(m.group(0), m.group(0)), line) for line in lines]
         if reps is not None:
             body = [f"        for (long rep = 0; rep < {reps.n}; rep++) {{", *body, "        }"]
-        what = f"{b}: {type(blk).__name__}" + (" (input-free outputs)" if isinstance(node, tuple) else
-                                               f" ({node})" if node in (DERIVATIVES, UPDATES) else "")
-        head = f"    {{ /* {what.replace('*/', '* /')} */"
+        what = _comment(f"{b}: {type(blk).__name__}" + (f" (outputs {', '.join(node.outputs)})" if isinstance(
+            node, Part) else f" ({node})" if node in (DERIVATIVES, UPDATES) else ""))
+        head = f"    {{ /* {what} */"
         if b in self.c.timing:  # at its sample hits only
             period, offset = self.c.timing[b]
             hit = f"k >= {offset} && (k - {offset}) % {period} == 0"
