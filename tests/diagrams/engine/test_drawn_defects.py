@@ -54,9 +54,8 @@ def _two_groups():
     return d
 
 
-# An input no output depends on (b: the state's only) is not ordered before the block, which is called with it.
-@pytest.mark.xfail(strict=True, reason="issue #26: the master calls a block with all its inputs where its outputs' "
-                                       "dependencies order only some (UnboundLocalError); the engine fix is under way")
+# An input no output depends on (b: the state's only) was not ordered before the block, which was called with it
+# (UnboundLocalError; fixed on main by a5ab81c: per-output dependencies kept in every order).
 @pytest.mark.parametrize("backend", ["python", pytest.param("c", marks=needs_cc)])
 def test_an_input_only_the_state_reads_is_computed_before_the_block_is_called(backend):
     res = simulate(_two_groups(), 1.0, 0.1, backend=backend)
@@ -74,11 +73,10 @@ def _shared_quotient():
                          parameters=[SymbolicParameter(a, 0.7), SymbolicParameter(b, 0.3)])
 
 
-# The C of each output group is printed with the common subexpressions of that group only; Python's g with those
-# of all the outputs: x / (x^2 + 1), common to both, makes a x / (x^2 + 1) one rounding in C, another in Python.
+# The C of each output group was printed with the common subexpressions of that group only, Python's g with those
+# of all the outputs: x / (x^2 + 1), common to both, made a x / (x^2 + 1) one rounding in C, another in Python
+# (fixed on main by d55d37d: a part's statements are all the outputs' pruned).
 @needs_cc
-@pytest.mark.xfail(strict=True, reason="diagrams/engine/native/source.py prints each output node's C with sympy.cse "
-                                       "over that node's outputs only, lambdify over all of the model's outputs")
 def test_a_symbolic_blocks_split_outputs_have_the_bits_of_python_on_the_c_backend():
     def diagram():
         d = Diagram()
@@ -159,21 +157,35 @@ def _decay():
                          parameters=[SymbolicParameter(a, 2.0)], derivatives=[-a * x])
 
 
-# linearize of a block with equations and no inputs: its exact dg/du, of no columns, is reshaped to (-1, 0).
-@pytest.mark.xfail(strict=True, reason="diagrams/analysis/model.block_jacobians reshapes a PlantBlock's empty "
-                                       "Jacobians with -1 (numpy cannot infer it from a size of 0)")
-def test_linearize_takes_a_block_with_equations_and_no_inputs():
+def _twice():
+    u, k = sp.symbols("u k")
+    return SymbolicPlant("twice", "y = k u", inputs=[Input("u", [u])], outputs=[Output("y", [k * u])],
+                         parameters=[SymbolicParameter(k, 2.0)])
+
+
+# linearize of a block with equations and no inputs (or no states): its exact dg/du (dg/dx), of no columns, is
+# reshaped to (-1, 0), which numpy cannot do.
+@pytest.mark.xfail(strict=True, reason="diagrams/analysis/model.block_jacobians reshapes a PlantBlock's dgdx and dgdu "
+                                       "with -1 rows: numpy cannot infer them from a size of 0")
+@pytest.mark.parametrize("without", ["inputs", "states"])
+def test_linearize_takes_a_block_with_equations_and_no_inputs_or_no_states(without):
     from diagrams import linearize
 
     d = Diagram()
-    d.add("p", SymbolicBlock(_decay()))
     d.add("g", Gain(3.0))
     d.expose_input("r", "g.u")
-    d.expose_output("y", "p.y")
     d.expose_output("z", "g.y")
+    if without == "inputs":
+        d.add("p", SymbolicBlock(_decay()))
+        want = ([[-2.0]], [[0.0]], [[0.0], [1.0]], [[3.0], [0.0]])
+    else:
+        d.add("p", SymbolicBlock(_twice()))
+        d.connect("g.y", "p.u")
+        want = (np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((2, 0)), [[3.0], [6.0]])
+    d.expose_output("y", "p.y")
     sys = linearize(d)
-    assert np.array_equal(sys.A, [[-2.0]]) and np.array_equal(sys.B, [[0.0]])
-    assert np.array_equal(sys.C, [[1.0], [0.0]]) and np.array_equal(sys.D, [[0.0], [3.0]])
+    for got, expected in zip((sys.A, sys.B, sys.C, sys.D), want):
+        assert np.array_equal(np.asarray(got).reshape(np.shape(expected)), expected)
 
 
 # linearize of a diagram without exposed inputs: B and D have no columns, which python-control's ss() squashes.

@@ -85,18 +85,17 @@ class DrawnBlock(Block):
     """The drawn law (module docstring) in Python. ``inputs``: the input sizes; ``outputs``: ``(size,
     deps)`` per output, ``deps`` the indices of the inputs it depends on; ``n_states`` continuous states, or
     discrete ones with ``sample_time`` (and ``offset``); ``forms`` one letter of :data:`FORMS` per output
-    then per state; ``splits``: the block declares ``splits_outputs`` (then ``compute_outputs(t, x,
-    None)`` gives its input-free outputs, and NaN for the others, which no one may read)."""
+    then per state. An output reads only the inputs it depends on (the master may give the others as
+    placeholders)."""
 
     def __init__(self, inputs=(1,), outputs=((1, (0,)),), n_states=0, seed=0, forms=None, sample_time=None,
-                 offset=0.0, splits=False, x0=None):
+                 offset=0.0, x0=None):
         self.law = law = _Law(inputs, outputs, n_states, forms, seed)
         if sample_time is None:
             self.n_states = n_states
         else:
             self.n_dstates, self.sample_time, self.offset = n_states, sample_time, offset
         self.x0 = list(x0) if x0 is not None else [0.5 * w for w in weights(seed + 1, n_states)]
-        self.splits_outputs = splits
         self.set_ports(inputs=_input_ports(law), outputs=_output_ports(law))
         self._phi = [FORMS[f][0] for f in law.forms]
 

@@ -5,9 +5,7 @@ the others.
 
 Each entry says which properties it concerns and when a drawn diagram can show it (a predicate on the
 built diagram, as narrow as its diagnosis allows). When a fix lands, its xfail passes and fails the
-suite (strict): delete the entry here and the mark there. The master's ordering defect is not here: the
-strategy's own switch :data:`~tests.diagrams.random.strategies.DODGE_ORDER_DEFECT` keeps it out of the
-draws, and is off in the suite.
+suite (strict): delete the entry here and the mark there.
 
 ``python -m tests.diagrams.random.census --no-dodge`` counts what the entries hide.
 """
@@ -16,7 +14,6 @@ from __future__ import annotations
 
 import os
 
-import sympy as sp
 from hypothesis.errors import UnsatisfiedAssumption
 
 from diagrams.graph import flatten, sccs
@@ -30,32 +27,6 @@ class KnownDefect(UnsatisfiedAssumption):
     def __init__(self, name: str):
         super().__init__(name)
         self.name = name
-
-
-def _split_outputs_share_subexpressions(flat) -> bool:
-    """A block with equations whose input-free and input-fed outputs share a common subexpression (which
-    the C of each group and Python's one function of all the outputs round apart)."""
-    for blk in flat.blocks.values():
-        form = None if blk.hybrid else blk.as_symbolic()
-        if form is None:
-            continue
-        groups = [bool(form.output_dependencies(p.name)) for p in form.outputs]
-        if all(groups) or not any(groups):
-            continue
-        exprs, owner = [], []
-        for p, fed in zip(form.model.outputs, groups):
-            exprs += list(p.expressions)
-            owner += [fed] * p.size
-        replacements, reduced = sp.cse(exprs)
-        uses = {}
-        for sym, expr in replacements:  # each common subexpression and those it is made of
-            uses[sym] = {sym}.union(*(uses.get(s, set()) for s in expr.free_symbols))
-        seen = {True: set(), False: set()}
-        for expr, fed in zip(reduced, owner):
-            seen[fed] |= set().union(*(uses.get(s, set()) for s in expr.free_symbols))
-        if seen[True] & seen[False]:
-            return True
-    return False
 
 
 def _loop_feeds_an_input_no_output_reads(flat) -> bool:
@@ -81,9 +52,9 @@ def _loop_feeds_an_input_no_output_reads(flat) -> bool:
     return False
 
 
-def _plant_without_inputs(flat) -> bool:
-    """A block with equations (a SymbolicBlock) and no inputs."""
-    return any(hasattr(blk, "num") and not blk.inputs for blk in flat.blocks.values())
+def _plant_without_inputs_or_states(flat) -> bool:
+    """A block with equations (a SymbolicBlock) and no inputs, or no continuous states."""
+    return any(hasattr(blk, "num") and not (blk.inputs and blk.n_states) for blk in flat.blocks.values())
 
 
 def _no_exposed_inputs(diagram, flat) -> bool:
@@ -92,15 +63,12 @@ def _no_exposed_inputs(diagram, flat) -> bool:
 
 #: name -> (the plain test that shows it, the properties it concerns, predicate(diagram, flat))
 DEFECTS = {
-    "split outputs' common subexpressions": (
-        "test_a_symbolic_blocks_split_outputs_have_the_bits_of_python_on_the_c_backend", {"backends"},
-        lambda d, flat: _split_outputs_share_subexpressions(flat)),
     "a loop solved in the C stages only": (
         "test_a_loop_behind_a_delay_has_the_bits_of_python_on_the_c_backend", {"backends"},
         lambda d, flat: _loop_feeds_an_input_no_output_reads(flat)),
-    "linearize: a plant without inputs": (
-        "test_linearize_takes_a_block_with_equations_and_no_inputs", {"linearize"},
-        lambda d, flat: _plant_without_inputs(flat)),
+    "linearize: a plant without inputs or states": (
+        "test_linearize_takes_a_block_with_equations_and_no_inputs_or_no_states", {"linearize"},
+        lambda d, flat: _plant_without_inputs_or_states(flat)),
     "linearize: no exposed inputs": (
         "test_linearize_takes_a_diagram_without_exposed_inputs", {"linearize"}, _no_exposed_inputs),
 }

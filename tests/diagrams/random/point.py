@@ -2,9 +2,10 @@
 property (it shares no code with ``diagrams.analysis`` nor with the engine).
 
 :class:`Point` flattens the diagram, maps its exposed inputs to the inputs they feed and its exposed outputs
-to the ports they carry, and evaluates at ``(t, x, u)`` every block as soon as what it needs is known: a block
-without direct feedthrough (or the input-free outputs of one that ``splits_outputs``) at once, any other
-once all its inputs are; then every block's derivatives. ``x`` stacks the blocks' continuous states in the
+to the ports they carry, and evaluates at ``(t, x, u)`` each group of a block's outputs that depend on the same
+inputs as soon as those are known (a block without direct feedthrough at once, given ``u = None``), the
+inputs not known yet given as the block's ``input_placeholder`` (the calling convention of blocks.core);
+then every block's derivatives, all inputs known. ``x`` stacks the blocks' continuous states in the
 flattened diagram's order, ``u`` the exposed inputs in their order, ``y`` the exposed outputs.
 """
 
@@ -60,28 +61,27 @@ class Point:
             src = source(b, p)
             return list(u[src[1]]) if src[0] == "u" else values[src]
 
-        todo = dict(self.blocks)
+        todo = {}  # (block, the inputs a group of its outputs depends on) -> the group
+        for b, blk in self.blocks.items():
+            for p in blk.outputs:
+                todo.setdefault((b, tuple(blk.output_dependencies(p.name))), []).append(p.name)
         while todo:
             progress = False
-            for b, blk in list(todo.items()):
-                ports = [p.name for p in blk.outputs]
+            for (b, reads), ports in list(todo.items()):
+                blk = self.blocks[b]
+                if not all(known(b, i) for i in reads):
+                    continue
                 if not blk.feedthrough:
                     ys = blk.compute_outputs(t, self._x(b, x), None)
-                elif all(known(b, p.name) for p in blk.inputs):
-                    ys = blk.compute_outputs(t, self._x(b, x), tuple(value(b, p.name) for p in blk.inputs))
                 else:
-                    if blk.splits_outputs and not any((b, q) in values for q in ports):
-                        free = [j for j, q in enumerate(ports) if not blk.output_dependencies(q)]
-                        if free:
-                            ys = blk.compute_outputs(t, self._x(b, x), None)
-                            values.update({(b, ports[j]): list(np.ravel(ys[j])) for j in free})
-                            progress = True
-                    continue
-                values.update({(b, q): list(np.ravel(y)) for q, y in zip(ports, ys)})
-                del todo[b]
+                    ins = tuple(value(b, p.name) if known(b, p.name) else blk.input_placeholder(p) for p in blk.inputs)
+                    ys = blk.compute_outputs(t, self._x(b, x), ins)
+                wanted = set(ports)
+                values.update({(b, p.name): list(np.ravel(y)) for p, y in zip(blk.outputs, ys) if p.name in wanted})
+                del todo[(b, reads)]
                 progress = True
             if not progress:
-                raise RuntimeError(f"cannot order the blocks {sorted(todo)}: a loop")
+                raise RuntimeError(f"cannot order the blocks {sorted({b for b, _ in todo})}: a loop")
         dx = []
         for b in self.slices:
             blk = self.blocks[b]

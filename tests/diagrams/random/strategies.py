@@ -12,15 +12,11 @@ drawn sizes and per-output dependencies, continuous, discrete or static; a state
 hybrid block), an algebraic loop ``y = u + k y`` (a Sum and a Gain, ``|k| < 1``) and subsystems.
 
 Legal by construction: every input is wired (or exposed, where :class:`Options` asks); an input is fed
-by an output of a block drawn before it, or by a *free* output of any block (one that depends on no input
-and is evaluated ahead of the inputs: a block without direct feedthrough, or an input-free output of a
-block that ``splits_outputs``), so the only algebraic loops are the drawn ones; sample times and offsets
+by an output of a block drawn before it, or by a *free* output of any block (one that depends on no input:
+the master evaluates it apart from the block's other outputs where a loop closes through it, as FMI's
+per-output dependencies allow), so the only algebraic loops are the drawn ones; sample times and offsets
 are multiples of :data:`BASE`, and so of every drawn master step; an input whose size no output has gets a
 Constant of its own; a divisor is a Constant away from 0.
-
-:data:`DODGE_ORDER_DEFECT`: while True, no drawn block has an input that none of its outputs depends on
-alongside outputs that do (the master's ordering defect of issue #26, being fixed in the engine); the
-final tests run with it False.
 """
 
 from __future__ import annotations
@@ -40,13 +36,10 @@ from diagrams import Diagram
 
 from tests.diagrams.random.drawn_blocks import FORMS, SMOOTH_FORMS, DrawnBlock, Sawtooth, Toggle, drawn_equations
 
-__all__ = ["BASE", "DODGE_ORDER_DEFECT", "DiagramSpec", "Options", "RunSpec", "diagrams", "runs", "NAMESPACE"]
+__all__ = ["BASE", "DiagramSpec", "Options", "RunSpec", "diagrams", "runs", "NAMESPACE"]
 
 #: The grid of every sample time and offset (s); a drawn master step divides it.
 BASE = 0.01
-
-#: The switch of the known defect (module docstring).
-DODGE_ORDER_DEFECT = True
 
 #: What a block's line is evaluated with.
 NAMESPACE = {**{name: getattr(blocks, name) for name in blocks.library.__all__}, "control": control, "math": math, "Port": Port,
@@ -184,16 +177,8 @@ class _Part:
 def _ports_of(what) -> tuple[list, list]:
     """``(inputs, outputs)`` of a block line: ``[(name, size)]`` and ``[(name, size, free)]``."""
     blk = eval(what, dict(NAMESPACE))  # noqa: S307
-    free = [not blk.feedthrough or (blk.splits_outputs and not blk.output_dependencies(p.name)) for p in blk.outputs]
+    free = [not blk.output_dependencies(p.name) for p in blk.outputs]
     return [(p.name, p.size) for p in blk.inputs], [(p.name, p.size, f) for p, f in zip(blk.outputs, free)]
-
-
-def _order_defect(what) -> bool:
-    """Does the block of this line have an input no output depends on, beside an output that depends on
-    one (what :data:`DODGE_ORDER_DEFECT` keeps out)?"""
-    blk = eval(what, dict(NAMESPACE))  # noqa: S307
-    used = {i for p in blk.outputs for i in blk.output_dependencies(p.name)}
-    return bool(used) and used != {p.name for p in blk.inputs}
 
 
 # -- numbers and small pieces --------------------------------------------------------------------------------
@@ -488,8 +473,6 @@ def _drawn_args(draw, ctx, python: bool) -> str:
     if ctx.options.discrete and draw(st.integers(0, 2)) == 0:  # a third of them sampled
         clock = ctx.clock()
         args += [f"sample_time={clock[0]}", f"offset={clock[1]}"]
-    if python and draw(st.booleans()):
-        args.append("splits=True")
     return ", ".join(args)
 
 
@@ -582,8 +565,6 @@ def _subdiagram(draw, ctx: _Context, name: str, depth: int, top: bool):
             continue
         made = KINDS[kind][0](draw, ctx)
         line, pins = made if isinstance(made, tuple) else (made, {})
-        if DODGE_ORDER_DEFECT:
-            assume(not _order_defect(line))
         ins, outs = _ports_of(line)
         parts.append(_Part(bname, line, ins, outs, {p: ("line", v) for p, v in pins.items()}))
 
