@@ -458,14 +458,15 @@ def _toggle(draw, ctx):
     return f"Toggle({draw(_num(0.013, 0.3))}, {draw(_num(0.001, 0.2))})"
 
 
-def _drawn_args(draw, ctx, python: bool) -> str:
-    """The arguments of a DrawnBlock or drawn_equations: sizes, dependencies, states, forms, timing."""
-    m = draw(st.integers(0, 3))
+def _drawn_args(draw, ctx) -> str:
+    """The arguments of a DrawnBlock or drawn_equations: sizes, dependencies, states, forms, timing. Some
+    inputs (``unread``) may be read by the states only: no output depends on them."""
+    m = draw(st.integers(1, 3)) if draw(st.integers(0, 5)) else 0
     inputs = tuple(draw(st.sampled_from([1, 1, 2])) for _ in range(m))
+    unread = draw(st.sets(st.integers(0, m - 1), max_size=m - 1)) if m > 1 else set()
+    read = st.sets(st.sampled_from(sorted(set(range(m)) - unread))) if m else st.just(set())
     p = draw(st.integers(1, 3))
-    outputs = tuple((draw(st.sampled_from([1, 1, 2])), tuple(sorted(draw(st.sets(st.integers(0, m - 1)) if m else
-                                                                            st.just(set())))))
-                    for _ in range(p))
+    outputs = tuple((draw(st.sampled_from([1, 1, 2])), tuple(sorted(draw(read)))) for _ in range(p))
     n = draw(st.integers(0, 2))
     letters = SMOOTH_FORMS if ctx.options.smooth else "".join(FORMS)
     forms = "".join(draw(st.sampled_from(letters)) for _ in range(p + n))
@@ -477,11 +478,11 @@ def _drawn_args(draw, ctx, python: bool) -> str:
 
 
 def _drawn_python(draw, ctx):
-    return f"DrawnBlock({_drawn_args(draw, ctx, True)})"
+    return f"DrawnBlock({_drawn_args(draw, ctx)})"
 
 
 def _drawn_equations(draw, ctx):
-    return f"drawn_equations({_drawn_args(draw, ctx, False)})"
+    return f"drawn_equations({_drawn_args(draw, ctx)})"
 
 
 #: kind -> (its draw, what it needs: kinks, chattering, discrete, hybrid, python, time_events; see _allowed)
@@ -505,7 +506,7 @@ KINDS = {
 
 #: How often each kind is drawn, relative to the others (the generated blocks most: they carry the
 #: per-output dependencies).
-WEIGHTS = {"drawn_equations": 6, "drawn_python": 5, "gain": 3, "sum": 2, "integrator": 2, "constant": 2,
+WEIGHTS = {"drawn_equations": 8, "drawn_python": 7, "function": 2, "gain": 3, "sum": 2, "integrator": 2, "constant": 2,
            "state_space": 2, "wide": 0.3, "loop": 1.5, "subsystem": 1.5}
 
 
@@ -598,6 +599,7 @@ def _subdiagram(draw, ctx: _Context, name: str, depth: int, top: bool):
             else:
                 wires.append((src, f"{part.name}.{pname}"))
     block_list = tuple((p.name, p.what) for p in parts) + tuple(extra)
+    block_list = tuple(draw(st.permutations(block_list)))  # the order blocks are added in: the master's must not matter
     frees = {(p.name, o): f for p in parts for o, _, f in p.outputs}
     frees.update({(c, "y"): True for c, _ in extra})
     if top:
