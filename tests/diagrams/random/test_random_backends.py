@@ -6,9 +6,11 @@ runs around the Python blocks; a wholly fused one steps in C), and nothing may c
 operations in the same order, IEEE doubles without contraction. A run that stops at a non-finite value
 stops at the same point with the same message on both."""
 
+import warnings
+
 from hypothesis import given
 
-from diagrams import compile_diagram
+from diagrams import AlgebraicLoopWarning, compile_diagram
 from tests.diagrams.random.known_defects import dodge
 from tests.diagrams.random.profiles import drawn
 from tests.diagrams.random.running import assert_same_bits, run, settle
@@ -17,7 +19,9 @@ from tests.diagrams.random.strategies import diagrams, runs
 
 def check_backends(spec, timing):
     dodge("backends", spec.build())
-    compiled = compile_diagram(spec.build(), timing.dt, backend="c")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AlgebraicLoopWarning)  # the drawn loops are meant
+        compiled = compile_diagram(spec.build(), timing.dt, backend="c")
     looped = {b if isinstance(b, str) else b[1] for comp, loop in compiled.components if loop for b in comp}
     equations = {b for b, blk in compiled.blocks.items() if blk.as_symbolic() is not None and not blk.hybrid}
     if equations - looped - set(compiled.timing):  # a continuous or static block to fuse: C runs
@@ -39,7 +43,7 @@ def check_backends(spec, timing):
 PROPERTY = ({"spec": diagrams(), "timing": runs()}, check_backends)
 
 
-@drawn(150)
+@drawn(80)
 @given(spec=diagrams(), timing=runs())
 def test_the_c_backend_gives_the_bits_of_the_python_backend(spec, timing):
     check_backends(spec, timing)

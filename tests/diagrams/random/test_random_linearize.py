@@ -76,7 +76,7 @@ def check_linearize(spec, t, seed):
 PROPERTY = ({"spec": diagrams(OPTIONS), "t": TIMES, "seed": st.integers(0, 2**32 - 1)}, check_linearize)
 
 
-@drawn(60)
+@drawn(100)
 @given(spec=diagrams(OPTIONS), t=TIMES, seed=st.integers(0, 2**32 - 1))
 def test_linearize_gives_the_central_differences_of_the_blocks(spec, t, seed):
     check_linearize(spec, t, seed)

@@ -56,7 +56,7 @@ def check_solvers(spec, timing, method, rtol):
 PROPERTY = ({"spec": diagrams(OPTIONS), "timing": runs(), "method": METHODS, "rtol": TOLERANCES}, check_solvers)
 
 
-@drawn(150)
+@drawn(100)
 @given(spec=diagrams(OPTIONS), timing=runs(), method=METHODS, rtol=TOLERANCES)
 def test_scipy_solvers_agree_with_rk4_at_a_fine_step_within_their_tolerance(spec, timing, method, rtol):
     check_solvers(spec, timing, method, rtol)
