@@ -202,3 +202,24 @@ def test_linearize_takes_a_diagram_without_exposed_inputs():
     sys = linearize(d)
     assert (sys.nstates, sys.ninputs, sys.noutputs) == (1, 0, 1)
     assert np.array_equal(sys.A, [[0.0]]) and np.array_equal(sys.C, [[1.0]])
+
+
+# A sampled block as a model-exchange FmuBlock: its first hit, at t0, is taken in the event iteration FmuBlock runs
+# when it starts, before the master has computed its inputs (the start values stand for them): its held output is
+# computed from u = 0, not from the 2.0 wired to it (FMPy, which sets the inputs first, gets 2.0).
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="fmus/importer/block.py runs a model-exchange FMU's initial event iteration in "
+                                       "start(), before the master sets its inputs at t0: a clock hit at t0 reads the "
+                                       "inputs' start values")
+def test_a_sampled_block_as_a_model_exchange_fmu_takes_its_inputs_at_its_first_hit(tmp_path):
+    from blocks import ZeroOrderHold
+    from blocks.symbolic import SymbolicSystem
+    from fmus import FmuBlock, export_fmu
+
+    path = export_fmu(SymbolicSystem.of_block(ZeroOrderHold(0.01)), tmp_path / "zoh.fmu", interfaces=("me",),
+                      step_size=0.01, stop_time=0.05, work_dir=tmp_path)
+    d = Diagram()
+    d.add("c", Constant(2.0))
+    d.add("z", FmuBlock(path, interface="me"))
+    d.connect("c.y", "z.u")
+    assert np.array_equal(simulate(d, 0.05, 0.01)["z.y"][:, 0], [2.0] * 6)

@@ -1,5 +1,5 @@
 """The defects the random diagrams found in code this branch does not change (``diagrams/engine``,
-``diagrams/analysis``): each shown by a plain test in ``tests/diagrams/engine/test_drawn_defects.py``
+``diagrams/analysis``, ``fmus/importer``): each shown by a plain test in ``tests/diagrams/engine/test_drawn_defects.py``
 (a strict xfail), and assumed away here by the properties it would fail, so that they keep finding
 the others.
 
@@ -57,6 +57,12 @@ def _plant_without_inputs_or_states(flat) -> bool:
     return any(hasattr(blk, "num") and not (blk.inputs and blk.n_states) for blk in flat.blocks.values())
 
 
+def _sampled_with_inputs_at_t0(flat) -> bool:
+    """A sampled block with inputs whose first hit is at t0 = 0 (its offset 0): as a model-exchange FMU it
+    takes that hit before its inputs are set."""
+    return any(blk.sample_time is not None and blk.inputs and blk.offset == 0.0 for blk in flat.blocks.values())
+
+
 def _no_exposed_inputs(diagram, flat) -> bool:
     return not diagram.exposed_inputs
 
@@ -69,6 +75,9 @@ DEFECTS = {
     "linearize: a plant without inputs or states": (
         "test_linearize_takes_a_block_with_equations_and_no_inputs_or_no_states", {"linearize"},
         lambda d, flat: _plant_without_inputs_or_states(flat)),
+    "a model-exchange FMU's first hit before its inputs": (
+        "test_a_sampled_block_as_a_model_exchange_fmu_takes_its_inputs_at_its_first_hit", {"ssp"},
+        lambda d, flat: _sampled_with_inputs_at_t0(flat)),
     "linearize: no exposed inputs": (
         "test_linearize_takes_a_diagram_without_exposed_inputs", {"linearize"}, _no_exposed_inputs),
 }
