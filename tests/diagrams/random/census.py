@@ -44,7 +44,7 @@ def kind_of(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {text[:160]}"
 
 
-def census(name: str, prop, examples: int, seed: int | None) -> dict:
+def census(name: str, prop, examples: int, seed: int | None, progress: int = 0) -> dict:
     """``{passed, rejected, failures: {kind: count}, first: {kind: (spec source, traceback tail)}}``."""
     strategies, check = prop
     tally = {"passed": 0, "rejected": 0, "dodged": collections.Counter(), "failures": collections.Counter(), "first": {}}
@@ -69,6 +69,11 @@ def census(name: str, prop, examples: int, seed: int | None) -> dict:
                 tally["first"][kind] = ("\n".join(f"{k} = {v!r}" for k, v in drawn.items()), tb)
         else:
             tally["passed"] += 1
+        finally:
+            done = tally["passed"] + tally["rejected"] + sum(tally["dodged"].values()) + sum(tally["failures"].values())
+            if progress and done % progress == 0:
+                print(f"   {name}: {done} drawn, {tally['passed']} passed, {sum(tally['dodged'].values())} dodged, "
+                      f"{sum(tally['failures'].values())} failed {dict(tally['failures'])}", flush=True)
 
     run = one if seed is None else __import__("hypothesis").seed(seed)(one)
     run()
@@ -81,6 +86,7 @@ def main(argv=None) -> int:
     parser.add_argument("-n", "--examples", type=int, default=200)
     parser.add_argument("--seed", type=int, default=None, help="a random draw from this seed (default: derandomized)")
     parser.add_argument("--json", default=None, help="write the tallies to this file too")
+    parser.add_argument("--progress", type=int, default=0, help="print the tallies every this many draws")
     parser.add_argument("--no-dodge", action="store_true", help="check the draws known_defects.py assumes away too")
     args = parser.parse_args(argv)
     if args.no_dodge:
@@ -91,7 +97,7 @@ def main(argv=None) -> int:
     out = {}
     for name in args.properties:
         start = time.perf_counter()
-        tally = census(name, _property(name), args.examples, args.seed)
+        tally = census(name, _property(name), args.examples, args.seed, args.progress)
         seconds = time.perf_counter() - start
         dodged = sum(tally["dodged"].values())
         drawn = tally["passed"] + tally["rejected"] + dodged + sum(tally["failures"].values())
