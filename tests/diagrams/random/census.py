@@ -47,7 +47,8 @@ def kind_of(exc: BaseException) -> str:
 def census(name: str, prop, examples: int, seed: int | None, progress: int = 0) -> dict:
     """``{passed, rejected, failures: {kind: count}, first: {kind: (spec source, traceback tail)}}``."""
     strategies, check = prop
-    tally = {"passed": 0, "rejected": 0, "dodged": collections.Counter(), "failures": collections.Counter(), "first": {}}
+    tally = {"passed": 0, "rejected": 0, "dodged": collections.Counter(), "failures": collections.Counter(),
+             "first": {}}
 
     @settings(max_examples=examples, database=None, deadline=None, phases=[Phase.generate],
               derandomize=seed is None, suppress_health_check=list(__import__("hypothesis").HealthCheck))
@@ -110,7 +111,8 @@ def main(argv=None) -> int:
         for kind, (spec, tb) in tally["first"].items():
             print(f"\n-- first of: {kind}\n{spec}\n{tb}")
         out[name] = {"drawn": drawn, "seconds": round(seconds), "passed": tally["passed"],
-                     "rejected": tally["rejected"], "dodged": dict(tally["dodged"]), "failures": dict(tally["failures"]),
+                     "rejected": tally["rejected"], "dodged": dict(tally["dodged"]),
+                     "failures": dict(tally["failures"]),
                      "first": {k: v[0] for k, v in tally["first"].items()}}
         sys.stdout.flush()
     if args.json:

@@ -16,7 +16,7 @@ import os
 
 from hypothesis.errors import UnsatisfiedAssumption
 
-from diagrams.graph import flatten, sccs
+from diagrams.graph import flatten
 
 __all__ = ["DEFECTS", "KnownDefect", "dodge"]
 
@@ -29,27 +29,21 @@ class KnownDefect(UnsatisfiedAssumption):
         self.name = name
 
 
-def _loop_feeds_an_input_no_output_reads(flat) -> bool:
-    """An algebraic loop whose signals reach, through any wires, an input that none of its block's outputs
-    depends on (a TransportDelay's, a state's only): the stages may solve the loop on one backend only."""
-    blocks, conns = flat.blocks, flat.connections
-    edges = {b: set() for b in blocks}
-    for (db, dp), (sb, _) in conns.items():
-        if any(dp in blocks[db].output_dependencies(o.name) for o in blocks[db].outputs):
-            edges[sb].add(db)
-    loops = {b for comp in sccs(list(blocks), edges) for b in comp if len(comp) > 1 or comp[0] in edges[comp[0]]}
-    reach, todo = set(), list(loops)
-    while todo:
-        b = todo.pop()
-        for (db, dp), (sb, _) in conns.items():
-            if sb != b:
-                continue
-            if not any(dp in blocks[db].output_dependencies(o.name) for o in blocks[db].outputs):
-                return True
-            if db not in reach:
-                reach.add(db)
-                todo.append(db)
-    return False
+def _loops_in_a_stage(diagram, dt: float) -> set:
+    """The loop solvers the generated ``stage`` calls on each backend (read off its source)."""
+    import re
+    import warnings
+
+    from diagrams import AlgebraicLoopWarning, compile_diagram
+
+    found = []
+    for backend in ("python", "c"):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", AlgebraicLoopWarning)
+            source = compile_diagram(diagram, dt, backend=backend).source
+        stage = source.split("def stage(", 1)[1].split("\ndef ", 1)[0]
+        found.append(set(re.findall(r"\bloop\d+\(", stage)))
+    return found[0] ^ found[1]
 
 
 def _plant_without_inputs_or_states(flat) -> bool:
@@ -63,21 +57,21 @@ def _sampled_with_inputs_at_t0(flat) -> bool:
     return any(blk.sample_time is not None and blk.inputs and blk.offset == 0.0 for blk in flat.blocks.values())
 
 
-def _no_exposed_inputs(diagram, flat) -> bool:
+def _no_exposed_inputs(diagram, flat, dt) -> bool:
     return not diagram.exposed_inputs
 
 
-#: name -> (the plain test that shows it, the properties it concerns, predicate(diagram, flat))
+#: name -> (the plain test that shows it, the properties it concerns, predicate(diagram, flat, dt))
 DEFECTS = {
     "a loop solved in the C stages only": (
         "test_a_loop_behind_a_delay_has_the_bits_of_python_on_the_c_backend", {"backends"},
-        lambda d, flat: _loop_feeds_an_input_no_output_reads(flat)),
+        lambda d, flat, dt: bool(_loops_in_a_stage(d, dt))),
     "linearize: a plant without inputs or states": (
         "test_linearize_takes_a_block_with_equations_and_no_inputs_or_no_states", {"linearize"},
-        lambda d, flat: _plant_without_inputs_or_states(flat)),
+        lambda d, flat, dt: _plant_without_inputs_or_states(flat)),
     "a model-exchange FMU's first hit before its inputs": (
         "test_a_sampled_block_as_a_model_exchange_fmu_takes_its_inputs_at_its_first_hit", {"ssp"},
-        lambda d, flat: _sampled_with_inputs_at_t0(flat)),
+        lambda d, flat, dt: _sampled_with_inputs_at_t0(flat)),
     "linearize: no exposed inputs": (
         "test_linearize_takes_a_diagram_without_exposed_inputs", {"linearize"}, _no_exposed_inputs),
 }
@@ -86,11 +80,12 @@ DEFECTS = {
 ACTIVE = os.environ.get("RANDOM_DIAGRAMS_NO_DODGE", "") in ("", "0")
 
 
-def dodge(prop: str, diagram) -> None:
-    """Reject the draw (:class:`KnownDefect`) if ``diagram`` may show a known defect of property ``prop``."""
+def dodge(prop: str, diagram, dt: float = 0.01) -> None:
+    """Reject the draw (:class:`KnownDefect`) if ``diagram`` (run at master step ``dt``) may show a known
+    defect of property ``prop``."""
     if not ACTIVE:
         return
     flat = flatten(diagram)
     for name, (_, props, present) in DEFECTS.items():
-        if prop in props and present(diagram, flat):
+        if prop in props and present(diagram, flat, dt):
             raise KnownDefect(name)

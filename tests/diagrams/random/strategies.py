@@ -42,7 +42,8 @@ __all__ = ["BASE", "DiagramSpec", "Options", "RunSpec", "diagrams", "runs", "NAM
 BASE = 0.01
 
 #: What a block's line is evaluated with.
-NAMESPACE = {**{name: getattr(blocks, name) for name in blocks.library.__all__}, "control": control, "math": math, "Port": Port,
+NAMESPACE = {**{name: getattr(blocks, name) for name in blocks.library.__all__}, "control": control, "math": math,
+             "Port": Port,
              "DrawnBlock": DrawnBlock, "drawn_equations": drawn_equations, "Sawtooth": Sawtooth, "Toggle": Toggle}
 
 
@@ -134,14 +135,16 @@ class Options:
     discrete: sampled blocks; single_clock: every sampled block on one clock (what an exported model has);
     chattering: static maps discontinuous in their input (Sign, Switch, Quantizer, tables that hold or
         pick the nearest), which a feedback makes chatter; smooth: no kinks either (no Abs, Saturation,
-        MinMax, dead zone, rate limiter, limited PID, non-smooth forms): what finite differences can check;
+        MinMax, dead zone, rate limiter, tables, limited PID, non-smooth forms): what finite differences
+        can check;
     python_blocks: Python-only blocks (DrawnBlock, Function, a matrix Gain) besides the hybrid ones;
     subsystems: diagrams in the diagram (to ``depth`` levels);
     expose_inputs: leave some inputs of the top diagram unwired and expose them (``in0``...);
     expose_outputs: expose every output of the top diagram's blocks (``<block>_<port>``);
     max_blocks, min_blocks: how many blocks are drawn in the top diagram (a subsystem: 1 to half the
-        most; Constants added for sizes and divisors come on top); time_events: Toggle (time events); records: TransportDelay, whose memory is the
-        inputs at the solver's accepted steps (so its output depends on the steps a solver takes).
+        most; Constants added for sizes and divisors come on top);
+    time_events: Toggle (time events); records: TransportDelay, whose memory is the inputs at the
+        solver's accepted steps (so its output depends on the steps a solver takes).
     """
 
     equations_only: bool = False
@@ -413,7 +416,8 @@ def _pid(draw, ctx):
     args = [f"{kp}", f"{ki}", f"{kd}", f"{draw(_num(0.02, 0.2))}"]
     if not ctx.options.smooth and draw(st.booleans()):
         lim = draw(_num(0.2, 2))
-        args += [f"u_min={-lim}", f"u_max={lim}", f"anti_windup={draw(st.sampled_from(['none', 'back-calculation', 'clamping']))!r}"]
+        windup = draw(st.sampled_from(["none", "back-calculation", "clamping"]))
+        args += [f"u_min={-lim}", f"u_max={lim}", f"anti_windup={windup!r}"]
     clock = ctx.clock(with_offset=False) if ctx.options.discrete and draw(st.booleans()) else None
     if clock:
         args += [f"sample_time={clock[0]}", f"method={draw(st.sampled_from(['forward', 'backward', 'tustin']))!r}"]
@@ -491,7 +495,7 @@ KINDS = {
     "step": (_step, set()), "sine": (_sine, set()), "ramp": (_ramp, set()), "pulse": (_pulse, set()),
     "chirp": (_chirp, set()), "clock": (_clock, set()), "from_array": (_from_array, set()),
     "offset": (_offset, set()), "product": (_product, set()), "mux": (_mux, set()), "demux": (_demux, set()),
-    "lookup1d": (_lookup1d, set()), "lookup2d": (_lookup2d, set()), "state_space": (_state_space, set()),
+    "lookup1d": (_lookup1d, {"kinks"}), "lookup2d": (_lookup2d, {"kinks"}), "state_space": (_state_space, set()),
     "transfer_function": (_transfer_function, set()), "pid": (_pid, set()), "wide": (_wide, set()),
     "drawn_equations": (_drawn_equations, set()),
     "saturation": (_saturation, {"kinks"}), "dead_zone": (_dead_zone, {"kinks"}), "abs": (_abs, {"kinks"}),
@@ -635,10 +639,3 @@ def with_inputs(spec: DiagramSpec) -> bool:
 def with_options(**changes) -> Options:
     """:class:`Options` with ``changes``."""
     return dataclasses.replace(Options(), **changes)
-
-
-def is_finite_failure(exc: BaseException) -> bool:
-    """Did a run stop because the drawn dynamics grew without bound (a non-finite value), not because of
-    the master? (Such a draw is no counterexample: it is rejected.)"""
-    text = str(exc)
-    return "non-finite" in text and "raised" not in text

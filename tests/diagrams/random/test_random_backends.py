@@ -18,7 +18,7 @@ from tests.diagrams.random.strategies import diagrams, runs
 
 
 def check_backends(spec, timing):
-    dodge("backends", spec.build())
+    dodge("backends", spec.build(), timing.dt)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", AlgebraicLoopWarning)  # the drawn loops are meant
         compiled = compile_diagram(spec.build(), timing.dt, backend="c")
