@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from blocks import Block, Constant, Gain, Integrator, Port, RateLimiter
+from blocks import Block, Constant, Gain, Integrator, Port, RateLimiter, Sum, TransportDelay
 from blocks.symbolic import Input, Output, State, SymbolicBlock, SymbolicParameter, SymbolicPlant
 from diagrams import Diagram, simulate
 from diagrams.engine.native import find_compiler
@@ -54,8 +54,7 @@ def _two_groups():
     return d
 
 
-# An input no output depends on (b: the state's only) was not ordered before the block, which was called with it
-# (UnboundLocalError; fixed on main by a5ab81c: per-output dependencies kept in every order).
+# An input only the state reads (b), from blocks added after it: the block was called before it was computed (a5ab81c).
 @pytest.mark.parametrize("backend", ["python", pytest.param("c", marks=needs_cc)])
 def test_an_input_only_the_state_reads_is_computed_before_the_block_is_called(backend):
     res = simulate(_two_groups(), 1.0, 0.1, backend=backend)
@@ -73,9 +72,7 @@ def _shared_quotient():
                          parameters=[SymbolicParameter(a, 0.7), SymbolicParameter(b, 0.3)])
 
 
-# The C of each output group was printed with the common subexpressions of that group only, Python's g with those
-# of all the outputs: x / (x^2 + 1), common to both, made a x / (x^2 + 1) one rounding in C, another in Python
-# (fixed on main by d55d37d: a part's statements are all the outputs' pruned).
+# Output groups sharing x / (x^2 + 1): each group's C had its own common subexpressions, 1 ulp off Python (d55d37d).
 @needs_cc
 def test_a_symbolic_blocks_split_outputs_have_the_bits_of_python_on_the_c_backend():
     def diagram():
@@ -88,8 +85,7 @@ def test_a_symbolic_blocks_split_outputs_have_the_bits_of_python_on_the_c_backen
     _same_bits(simulate(diagram(), 0.1, 0.01, backend="python"), simulate(diagram(), 0.1, 0.01, backend="c"))
 
 
-# A continuous rate limiter of two elements: its equations divided both by tau through one reciprocal (sympy's
-# common subexpression 1/tau), the Python block divides each; 1 ulp apart.
+# A vector RateLimiter: its equations divided by tau through sympy's common 1/tau, 1 ulp off the block (fixed here).
 @needs_cc
 def test_a_continuous_rate_limiter_of_several_elements_has_the_bits_of_python_on_the_c_backend():
     def diagram():
@@ -102,7 +98,7 @@ def test_a_continuous_rate_limiter_of_several_elements_has_the_bits_of_python_on
     _same_bits(simulate(diagram(), 0.3, 0.01, backend="python"), simulate(diagram(), 0.3, 0.01, backend="c"))
 
 
-# A dense state space: numpy's A @ x (OpenBLAS, with fused multiply-adds) against its equations' sums in C (none).
+# A dense StateSpace: numpy's A @ x went through OpenBLAS's fused multiply-adds, the fused C has none (fixed here).
 @needs_cc
 @pytest.mark.parametrize("d", [[[0.0]], [[0.25]]])
 def test_a_dense_state_space_has_the_bits_of_python_on_the_c_backend(d):
@@ -122,8 +118,7 @@ def test_a_dense_state_space_has_the_bits_of_python_on_the_c_backend(d):
     _same_bits(simulate(diagram(), 0.5, 0.01, backend="python"), simulate(diagram(), 0.5, 0.01, backend="c"))
 
 
-# A loop behind a delay, beside a fused run with an integrator: the C backend's stages solve the loop, Python's do not;
-# the loop's solver starts from its last solution, so the extra solves leave other bits.
+# A loop behind a TransportDelay: the C stages solve it, Python's do not, and the warm-started solver ends elsewhere.
 @needs_cc
 @pytest.mark.xfail(strict=True, reason="diagrams/engine/stages.upstream follows every input of a block, also those "
                                        "no output depends on (a TransportDelay's): the C stage, grown to its fused run "
@@ -131,7 +126,6 @@ def test_a_dense_state_space_has_the_bits_of_python_on_the_c_backend(d):
 def test_a_loop_behind_a_delay_has_the_bits_of_python_on_the_c_backend():
     import warnings
 
-    from blocks import Integrator, Sum, TransportDelay
     from diagrams import AlgebraicLoopWarning
 
     def diagram():
@@ -163,8 +157,7 @@ def _twice():
                          parameters=[SymbolicParameter(k, 2.0)])
 
 
-# linearize of a block with equations and no inputs (or no states): its exact dg/du (dg/dx), of no columns, is
-# reshaped to (-1, 0), which numpy cannot do.
+# linearize of a block with equations and no inputs (or no states): its empty Jacobians reshaped to (-1, 0) fail.
 @pytest.mark.xfail(strict=True, reason="diagrams/analysis/model.block_jacobians reshapes a PlantBlock's dgdx and dgdu "
                                        "with -1 rows: numpy cannot infer them from a size of 0")
 @pytest.mark.parametrize("without", ["inputs", "states"])
@@ -188,7 +181,7 @@ def test_linearize_takes_a_block_with_equations_and_no_inputs_or_no_states(witho
         assert np.array_equal(np.asarray(got).reshape(np.shape(expected)), expected)
 
 
-# linearize of a diagram without exposed inputs: B and D have no columns, which python-control's ss() squashes.
+# linearize of a diagram without exposed inputs: python-control's ss() squashes B and D of no columns and refuses.
 @pytest.mark.xfail(strict=True, reason="diagrams/analysis/linearize passes B, D of shape (n, 0), (p, 0) to control.ss "
                                        "without the input count: python-control reads them as (0, 0) and refuses")
 def test_linearize_takes_a_diagram_without_exposed_inputs():
@@ -204,9 +197,7 @@ def test_linearize_takes_a_diagram_without_exposed_inputs():
     assert np.array_equal(sys.A, [[0.0]]) and np.array_equal(sys.C, [[1.0]])
 
 
-# A sampled block as a model-exchange FmuBlock: its first hit, at t0, is taken in the event iteration FmuBlock runs
-# when it starts, before the master has computed its inputs (the start values stand for them): its held output is
-# computed from u = 0, not from the 2.0 wired to it (FMPy, which sets the inputs first, gets 2.0).
+# A sampled block as a model-exchange FmuBlock takes its hit at t0 with its input's start value 0, not the wired 2.0.
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="fmus/importer/block.py runs a model-exchange FMU's initial event iteration in "
                                        "start(), before the master sets its inputs at t0: a clock hit at t0 reads the "
