@@ -214,3 +214,18 @@ def test_a_sampled_block_as_a_model_exchange_fmu_takes_its_inputs_at_its_first_h
     d.add("z", FmuBlock(path, interface="me"))
     d.connect("c.y", "z.u")
     assert np.array_equal(simulate(d, 0.05, 0.01)["z.y"][:, 0], [2.0] * 6)
+
+
+# A two-column Lookup1D: its columns share the segments' conditions, which the Jacobians' common subexpressions took in.
+def test_the_jacobian_of_a_table_of_two_columns_is_its_slopes():
+    from blocks import Lookup1D
+    from blocks.symbolic import SymbolicSystem
+
+    table = Lookup1D([-1.7, -1.53, -0.14], [[-0.229, -0.897], [0.0, 0.713], [0.0, 0.403]])
+    system = SymbolicSystem.of_block(table)
+    dgdu = system.jacobian("dgdu")
+    values = {p.symbol: p.default for p in system.parameters}
+    (u,) = system.input_symbols
+    for at, slopes in ((-1.6, [0.229 / 0.17, 1.61 / 0.17]), (-0.5, [0.0, -0.31 / 1.39])):
+        got = [float(e.xreplace(values).subs(u, at)) for e in dgdu]
+        assert np.allclose(got, slopes, rtol=1e-12), (at, got)
