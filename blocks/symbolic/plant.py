@@ -391,7 +391,7 @@ def chain_jacobian(f: sp.Matrix, wrt: list) -> sp.Matrix:
     def gradient(expr) -> dict:
         out: dict = {}
         for s in expr.free_symbols:
-            if s not in column and s not in grads:
+            if s not in column and not grads.get(s):
                 continue
             d = _partial(expr, s, real, back).xreplace(full)
             if d == 0:
@@ -402,7 +402,9 @@ def chain_jacobian(f: sp.Matrix, wrt: list) -> sp.Matrix:
         return out
 
     for w, expr in replacements:
-        grads[w] = gradient(expr)
+        # a condition (a Piecewise's, several expressions share) has no derivative; what reads it differentiates
+        # its branches
+        grads[w] = gradient(expr) if isinstance(expr, sp.Expr) else {}
         full[w] = expr.xreplace(full)
     jac = sp.zeros(f.rows, len(wrt))
     for i, expr in enumerate(reduced):
