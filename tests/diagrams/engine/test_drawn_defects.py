@@ -229,3 +229,25 @@ def test_the_jacobian_of_a_table_of_two_columns_is_its_slopes():
     for at, slopes in ((-1.6, [0.229 / 0.17, 1.61 / 0.17]), (-0.5, [0.0, -0.31 / 1.39])):
         got = [float(e.xreplace(values).subs(u, at)) for e in dgdu]
         assert np.allclose(got, slopes, rtol=1e-12), (at, got)
+
+
+# A relay between fused blocks and a sampled one: the C backend's probe of the relay's input reads its output unset.
+@needs_cc
+@pytest.mark.xfail(strict=True, reason="diagrams/engine/codegen: the C backend's probe (the hybrid blocks' inputs) calls "
+                                       "a fused run that reads the relay's output, which the probe does not compute "
+                                       "(NameError)")
+def test_a_relay_before_a_fused_integrator_and_a_hold_runs_on_the_c_backend():
+    from blocks import Relay, Sine, ZeroOrderHold
+
+    def diagram():
+        d = Diagram()
+        d.add("sine", Sine(1.0, 5.0))
+        d.add("relay", Relay())
+        d.add("i1", Integrator())
+        d.add("hold", ZeroOrderHold(0.01))
+        d.add("i2", Integrator())
+        for src, dst in (("sine.y", "relay.u"), ("relay.y", "i1.u"), ("i1.y", "hold.u"), ("hold.y", "i2.u")):
+            d.connect(src, dst)
+        return d
+
+    _same_bits(simulate(diagram(), 0.1, 0.01, backend="python"), simulate(diagram(), 0.1, 0.01, backend="c"))

@@ -68,6 +68,8 @@ def census(name: str, prop, examples: int, seed: int | None, progress: int = 0) 
             if kind not in tally["first"]:
                 tb = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__)[-3:])
                 tally["first"][kind] = ("\n".join(f"{k} = {v!r}" for k, v in drawn.items()), tb)
+                if progress:  # a long run shows each new kind as it comes
+                    print(f"\n-- new: {kind}\n{tally['first'][kind][0]}\n{tb}", flush=True)
         else:
             tally["passed"] += 1
         finally:

@@ -46,6 +46,37 @@ def _loops_in_a_stage(diagram, dt: float) -> set:
     return found[0] ^ found[1]
 
 
+def _unset_signals(diagram, dt: float) -> dict:
+    """{generated function: the signals it reads before it sets them} of the C backend's compiled diagram
+    (read off its source: a signal ``s<i>`` is a local, set by an assignment)."""
+    import ast
+    import warnings
+
+    from diagrams import AlgebraicLoopWarning, compile_diagram
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AlgebraicLoopWarning)
+        compiled = compile_diagram(diagram, dt, backend="c")
+    if compiled.native is not None and compiled.native.whole:
+        return {}  # its loop is C: the Python functions are never written
+    found = {}
+    for fn in ast.parse(compiled.source).body:
+        if not isinstance(fn, ast.FunctionDef):
+            continue
+        assigned, unset = set(), set()
+        for stmt in fn.body:
+            for node in ast.walk(stmt):
+                if isinstance(node, ast.Name) and isinstance(node.ctx, ast.Load) and node.id[:1] == "s" and \
+                        node.id[1:].isdigit() and node.id not in assigned:
+                    unset.add(node.id)
+            for node in ast.walk(stmt):
+                if isinstance(node, ast.Name) and isinstance(node.ctx, ast.Store):
+                    assigned.add(node.id)
+        if unset:
+            found[fn.name] = sorted(unset)
+    return found
+
+
 def _plant_without_inputs_or_states(flat) -> bool:
     """A block with equations (a SymbolicBlock) and no inputs, or no continuous states."""
     return any(hasattr(blk, "num") and not (blk.inputs and blk.n_states) for blk in flat.blocks.values())
@@ -66,6 +97,9 @@ DEFECTS = {
     "a loop solved in the C stages only": (
         "test_a_loop_behind_a_delay_has_the_bits_of_python_on_the_c_backend", {"backends"},
         lambda d, flat, dt: bool(_loops_in_a_stage(d, dt))),
+    "a generated function reads a signal it does not set": (
+        "test_a_relay_before_a_fused_integrator_and_a_hold_runs_on_the_c_backend", {"backends"},
+        lambda d, flat, dt: bool(_unset_signals(d, dt))),
     "linearize: a plant without inputs or states": (
         "test_linearize_takes_a_block_with_equations_and_no_inputs_or_no_states", {"linearize"},
         lambda d, flat, dt: _plant_without_inputs_or_states(flat)),
