@@ -118,11 +118,8 @@ def test_a_dense_state_space_has_the_bits_of_python_on_the_c_backend(d):
     _same_bits(simulate(diagram(), 0.5, 0.01, backend="python"), simulate(diagram(), 0.5, 0.01, backend="c"))
 
 
-# A loop behind a TransportDelay: the C stages solve it, Python's do not, and the warm-started solver ends elsewhere.
+# A loop behind a TransportDelay: the C stages solved it, Python's did not, the warm-started solver ended elsewhere (558d768).
 @needs_cc
-@pytest.mark.xfail(strict=True, reason="diagrams/engine/stages.upstream follows every input of a block, also those "
-                                       "no output depends on (a TransportDelay's): the C stage, grown to its fused run "
-                                       "(codegen.with_runs), solves the loop behind the delay at every stage")
 def test_a_loop_behind_a_delay_has_the_bits_of_python_on_the_c_backend():
     import warnings
 
@@ -157,9 +154,7 @@ def _twice():
                          parameters=[SymbolicParameter(k, 2.0)])
 
 
-# linearize of a block with equations and no inputs (or no states): its empty Jacobians reshaped to (-1, 0) fail.
-@pytest.mark.xfail(strict=True, reason="diagrams/analysis/model.block_jacobians reshapes a PlantBlock's dgdx and dgdu "
-                                       "with -1 rows: numpy cannot infer them from a size of 0")
+# linearize of a block with equations and no inputs (or no states): its empty Jacobians reshaped to (-1, 0) (558d768).
 @pytest.mark.parametrize("without", ["inputs", "states"])
 def test_linearize_takes_a_block_with_equations_and_no_inputs_or_no_states(without):
     from diagrams import linearize
@@ -181,9 +176,7 @@ def test_linearize_takes_a_block_with_equations_and_no_inputs_or_no_states(witho
         assert np.array_equal(np.asarray(got).reshape(np.shape(expected)), expected)
 
 
-# linearize of a diagram without exposed inputs: python-control's ss() squashes B and D of no columns and refuses.
-@pytest.mark.xfail(strict=True, reason="diagrams/analysis/linearize passes B, D of shape (n, 0), (p, 0) to control.ss "
-                                       "without the input count: python-control reads them as (0, 0) and refuses")
+# linearize of a diagram without exposed inputs: python-control's ss() squashed B and D of no columns (558d768).
 def test_linearize_takes_a_diagram_without_exposed_inputs():
     from diagrams import linearize
 
@@ -231,11 +224,8 @@ def test_the_jacobian_of_a_table_of_two_columns_is_its_slopes():
         assert np.allclose(got, slopes, rtol=1e-12), (at, got)
 
 
-# A relay between fused blocks and a sampled one: the C backend's probe of the relay's input reads its output unset.
+# A relay between fused blocks and a sampled one: the C backend's probe read the relay's output unset (558d768).
 @needs_cc
-@pytest.mark.xfail(strict=True, reason="diagrams/engine/codegen: the C backend's probe (the hybrid blocks' inputs) calls "
-                                       "a fused run that reads the relay's output, which the probe does not compute "
-                                       "(NameError)")
 def test_a_relay_before_a_fused_integrator_and_a_hold_runs_on_the_c_backend():
     from blocks import Relay, Sine, ZeroOrderHold
 
