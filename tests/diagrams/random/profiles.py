@@ -4,6 +4,16 @@ draw, the same diagrams at every run) and ``deep`` (10,000 fresh diagrams per pr
 
 A property takes its settings from :func:`drawn`, which keeps the suite's count per property and gives
 the deep profile its own (a test's ``@settings(max_examples=...)`` would override a loaded profile).
+
+The deep run of the cheap properties (each stops at its first failure and shrinks it; hypothesis writes
+the failing examples' patches under ``$HYPOTHESIS_STORAGE_DIRECTORY``, out of the repository)::
+
+    HYPOTHESIS_PROFILE=deep HYPOTHESIS_STORAGE_DIRECTORY=/tmp/hypothesis \
+        python -m pytest tests/diagrams/random -m "not slow" -p no:cacheprovider
+
+and its census (no shrinking: every failure counted by kind, the first of each printed)::
+
+    python -m tests.diagrams.random.census backends solvers linearize -n 10000 --seed 1 --progress 500
 """
 
 from __future__ import annotations
