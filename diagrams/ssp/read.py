@@ -246,9 +246,10 @@ class _Loader:
         implementation = el.get("implementation")
         if implementation not in _IMPLEMENTATION:
             raise SspError(f"{where}: implementation {implementation!r} is not supported")
-        from fmus.importer.archive import read_archive
+        from fmus.importer.archive import open_fmu
 
-        _, md = read_archive(file, self.validate)
+        unpacked = open_fmu(file, self.validate)  # read once: the block takes it
+        md = unpacked.md
         variables = {v.name: v for v in md.modelVariables}
         self.units = {**units_of_fmu(md), **self.units}
         connectors = self.connectors(el, where, system=False)
@@ -288,9 +289,10 @@ class _Loader:
         if md.defaultExperiment is not None and md.defaultExperiment.stepSize:
             self.fmu_steps.append(float(md.defaultExperiment.stepSize))
         try:
-            return FmuBlock(file, interface=interface, parameters=parameters, start=start, step_size=step,
+            return FmuBlock(unpacked, interface=interface, parameters=parameters, start=start, step_size=step,
                             observe=observe, validate=self.validate)
         except Exception as exc:
+            unpacked.close()
             raise SspError(f"{where}: {exc}") from exc
 
     # -- connections --------------------------------------------------------------------------

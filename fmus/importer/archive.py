@@ -1,82 +1,102 @@
-"""An FMU file: checked, its model description read, unpacked into a folder of its own.
+"""An FMU file: checked, unpacked once into a folder of its own, its model description read from there.
 
-Every check names the file and says what is wrong: not a file, not a zip
-archive, no ``modelDescription.xml``, a malformed model description, FMI 1.0,
-a missing interface, no binary for this platform (with the platforms the FMU
-has).
+:func:`open_fmu` reads the file once: the zip archive checked from its central directory before anything
+is written and unpacked within the limits (:mod:`blocks.untrusted.archive`: names confined to the folder,
+duplicate entries, links, zip bombs and lying headers refused, bytes counted as written), into a private
+:class:`~blocks.untrusted.scratch.Scratch` folder that lives as long as the :class:`Unpacked` FMU (an
+:class:`~.block.FmuBlock` keeps it from construction to the end of its life, across its starts) and is
+removed at interpreter exit and on SIGTERM; then its model description, from that folder
+(:mod:`.description`, :mod:`.aliases`). What is checked is what is then loaded: nothing reads the
+``.fmu`` file again but :func:`check_binary`, for its names.
+
+Every check names the file and says what is wrong: not a file, not a zip archive, no
+``modelDescription.xml``, a malformed or oversized model description, FMI 1.0, a missing interface, no
+binary for this platform (with the platforms the FMU has).
 """
 
 from __future__ import annotations
 
-import shutil
-import tempfile
 import zipfile
 from pathlib import Path
 
-__all__ = ["FmuError", "read_archive", "check_rules", "check_binary", "unpack", "remove_unpacked"]
+from blocks.untrusted.archive import Archive, ArchiveError
+from blocks.untrusted.limits import Budget, size
+from blocks.untrusted.scratch import Scratch
+
+from .description import read_description
+from .errors import FmuError
+
+__all__ = ["FmuError", "Unpacked", "open_fmu", "check_binary"]
 
 
-class FmuError(RuntimeError):
-    """An FMU could not be read, loaded or run; the message names the FMU and the cause."""
+class Unpacked:
+    """An FMU read by :func:`open_fmu`: ``path`` (the ``.fmu`` file), ``folder`` (its files, unpacked into a
+    private scratch folder removed by :meth:`close`, when the object is no longer used, at exit or on
+    SIGTERM), ``md`` (FMPy's model description, checked). ``keep``: an object kept alive as long as this
+    one (the SSP folder the ``.fmu`` file lies in, which an export of the diagram reads again)."""
+
+    def __init__(self, path: Path, scratch: Scratch, md, keep=None):
+        self.path, self.scratch, self.md, self._keep = path, scratch, md, keep
+
+    @property
+    def folder(self) -> Path:
+        return self.scratch.path
+
+    @property
+    def closed(self) -> bool:
+        return self.scratch.removed
+
+    def close(self) -> None:
+        """Remove the unpacked files now."""
+        self.scratch.remove()
+        self._keep = None
 
 
-def _platform_folders(names: list[str]) -> list[str]:
-    return sorted({n.split("/")[1] for n in names
-                   if n.startswith("binaries/") and n.count("/") >= 2 and n.split("/")[2]})
+def open_fmu(path, validate: bool = True, limits=None, keep=None) -> Unpacked:
+    """The FMI 2.0 or 3.0 FMU at ``path``, read as the module docstring says, or :class:`FmuError`.
 
-
-def read_archive(path, validate: bool = True) -> tuple[Path, object]:
-    """``(path, model_description)`` of an FMI 2.0 or 3.0 FMU, or :class:`FmuError`.
-
-    ``validate``: check the FMU as ``fmpy.simulate_fmu(validate=True)`` does, with
-    ``fmpy.validation.validate_fmu`` (the XML schema, variable names, the ModelStructure, start values,
-    causality/variability, units); an FMU breaking a rule is refused with the rule named. ``False``
-    only reads it (tools do export FMUs that break a rule and still run).
+    ``validate``: check the FMU as ``fmpy.simulate_fmu(validate=True)`` does (the XML schema, variable
+    names, the ModelStructure, start values, causality/variability, units); an FMU breaking a rule is
+    refused with the rule named. ``False`` only reads it (tools do export FMUs that break a rule and still
+    run); the checks that keep this process safe are made either way. ``limits``: what the reading may
+    cost (:mod:`blocks.untrusted.limits`: a dict of limits to change, a ``Limits``, or the ``Budget`` an
+    SSP shares among its FMUs).
     """
-    from fmpy import read_model_description
-
     path = Path(path)
     if not path.is_file():
         raise FmuError(f"no FMU file at {str(path)!r}")
     if not zipfile.is_zipfile(path):
         raise FmuError(f"{path.name!r} is not an FMU: it is not a zip archive")
-    with zipfile.ZipFile(path) as z:
-        names = z.namelist()
-        if "modelDescription.xml" not in names:
+    budget = Budget.of(limits)
+    try:
+        archive = Archive(path, budget)
+    except ArchiveError as exc:
+        raise FmuError(f"{path.name!r}: {exc}") from None
+    with archive:
+        if "modelDescription.xml" not in archive.files:
+            names = list(archive.files)
             raise FmuError(f"{path.name!r} is not an FMU: the archive has no modelDescription.xml "
                            f"(it holds {', '.join(names[:5]) or 'nothing'}{'...' if len(names) > 5 else ''})")
-        version = _fmi_version(z.read("modelDescription.xml"))
-    if version is not None and version.split(".")[0] not in ("2", "3"):
-        raise FmuError(f"{path.name!r} is an FMI {version} FMU; only FMI 2.0 and 3.0 are supported "
-                       "(FMPy's fmpy.simulate_fmu still runs FMI 1.0 FMUs)")
-    try:
-        md = read_model_description(str(path), validate=False)
-    except Exception as exc:  # lxml's and FMPy's own errors: say which file and why
-        raise FmuError(f"{path.name!r}: malformed modelDescription.xml: {exc}") from exc
-    if validate:
-        check_rules(path)
-    return path, md
+        declared = archive.size_of("modelDescription.xml")
+        if declared > budget.limits.xml:
+            raise FmuError(f"{path.name!r}: its modelDescription.xml is {size(declared)}, more than the "
+                           f"{size(budget.limits.xml)} an XML document may have ({Budget.how_to_raise('xml')})")
+        scratch = Scratch(f"fmu-{path.stem}")
+        try:
+            try:
+                archive.unpack(scratch.path)
+            except ArchiveError as exc:
+                raise FmuError(f"{path.name!r}: {exc}") from None
+            md = read_description(scratch.path, path.name, validate, budget.limits)
+        except BaseException:
+            scratch.remove()
+            raise
+    return Unpacked(path, scratch, md, keep)
 
 
-def check_rules(path: Path) -> None:
-    """Raise :class:`FmuError` naming the first rule of the standard ``path`` breaks (FMPy's
-    ``validate_fmu``: schema, variable names, ModelStructure, start values, causality/variability, units)."""
-    from fmpy.validation import validate_fmu
-
-    problems = validate_fmu(str(path))
-    if problems:
-        first = " ".join(str(problems[0]).split())
-        more = f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""
-        raise FmuError(f"{path.name!r} breaks a rule of the FMI standard: {first}{more}; "
-                       "FmuBlock(..., validate=False) runs it anyway (as fmpy.simulate_fmu(validate=False) does)")
-
-
-def _fmi_version(xml: bytes) -> str | None:
-    """The root's ``fmiVersion``, read before FMPy parses the file (None if unreadable)."""
-    import re
-
-    m = re.search(rb'<fmiModelDescription[^>]*?\sfmiVersion\s*=\s*["\']([^"\']*)["\']', xml)
-    return m.group(1).decode("ascii", "replace") if m else None
+def _platform_folders(names: list[str]) -> list[str]:
+    return sorted({n.split("/")[1] for n in names
+                   if n.startswith("binaries/") and n.count("/") >= 2 and n.split("/")[2]})
 
 
 #: FMPy's function that builds the binary of an unzipped FMU from its C sources (fmpy.util has no such function)
@@ -99,20 +119,3 @@ def check_binary(path: Path, md, identifier: str) -> None:
                    f"it has binaries for: {', '.join(have) or 'no platform'}"
                    + (f"; it has C sources: unzip it and build one with {BUILD_HINT}(<the unzipped folder>)"
                       if sources else ""))
-
-
-def unpack(path: Path) -> Path:
-    """Unpack into a new temporary folder (removed by :func:`remove_unpacked`)."""
-    folder = Path(tempfile.mkdtemp(prefix=f"fmu_{path.stem}_"))
-    try:
-        with zipfile.ZipFile(path) as z:
-            z.extractall(folder)
-    except Exception:
-        shutil.rmtree(folder, ignore_errors=True)
-        raise
-    return folder
-
-
-def remove_unpacked(folder: Path | None) -> None:
-    if folder is not None:
-        shutil.rmtree(folder, ignore_errors=True)

@@ -42,9 +42,13 @@ observed variables are read after its derivatives at the same point (an FMU
 may compute its algebraic variables there only: OpenModelica 1.11's do), so
 every value read belongs to the point set, whichever solver asked.
 
-The FMU is unpacked into a temporary folder and instantiated by :meth:`start`;
-:meth:`stop` terminates and frees the instance and removes the folder, which
-the master calls also when a run fails.
+The FMU file is read once, at ``FmuBlock(...)``: checked and unpacked into a
+private temporary folder (:func:`~.archive.open_fmu`: bounded by ``limits``,
+confined, duplicates and contradictions refused) that the block keeps for its
+whole life. :meth:`start` instantiates it from there (every start, no unpacking);
+:meth:`stop` terminates and frees the instance, which the master calls also when
+a run fails; the folder goes with :meth:`close`, when the block is no longer
+used, at interpreter exit, or on SIGTERM (:mod:`blocks.untrusted.scratch`).
 """
 
 from __future__ import annotations
@@ -56,7 +60,10 @@ from math import inf
 
 from blocks.core import Block, BlockError, ParameterError, Port, TerminateSimulation
 from blocks.units import port_unit
-from .archive import FmuError, check_binary, read_archive, remove_unpacked, unpack
+from blocks.untrusted.limits import Budget, limits as limits_of
+from blocks.untrusted.shown import one_line
+
+from .archive import FmuError, Unpacked, check_binary, open_fmu
 from .binding import STATUS, load, release
 from .fmi2 import Fmi2
 from .fmi3 import Fmi3
@@ -94,6 +101,11 @@ class FmuBlock(Block):
     validate : check the FMU against the standard's rules first (``fmpy.validation.validate_fmu``, as
         ``fmpy.simulate_fmu(validate=True)`` does) and refuse one that breaks a rule, naming it;
         ``False`` runs an FMU whose model description breaks a rule that does not stop it running.
+    limits : what reading the file may cost (:mod:`blocks.untrusted.limits`: unpacked bytes, entries,
+        compression ratio, XML size, variables), e.g. ``{"unpacked": 4 << 30}``; default: the module's
+        defaults and the ``DIAGRAMS_MAX_*`` environment variables.
+
+    ``path`` may also be an FMU already read by :func:`~.archive.open_fmu` (the block then owns it).
     """
 
     accepts_input_slopes = True  # do_step takes slopes (blocks.core's co-simulation protocol)
@@ -101,8 +113,25 @@ class FmuBlock(Block):
     def __init__(self, path, interface: str = "auto", parameters: dict | None = None,
                  start: dict | None = None, step_size: float | None = None, tolerance: float | None = None,
                  instance_name: str | None = None, logging: bool = False, vectors: bool = False,
-                 observe=(), validate: bool = True):
-        self.path, md = read_archive(path, validate)
+                 observe=(), validate: bool = True, limits=None):
+        self.unpacked = path if isinstance(path, Unpacked) else open_fmu(path, validate, limits)
+        try:
+            self._declare(interface, parameters, start, step_size, tolerance, instance_name, logging, vectors,
+                          observe, validate, limits_of(limits))
+        except (FmuError, BlockError):
+            self.unpacked.close()
+            raise
+        except (ValueError, TypeError, KeyError, IndexError, AttributeError, OverflowError, ZeroDivisionError) as exc:
+            self.unpacked.close()  # a value of the model description no check foresaw: still one line
+            raise FmuError(f"{self.unpacked.path.name!r}: malformed modelDescription.xml ({type(exc).__name__}: "
+                           f"{one_line(exc)})") from None
+        except BaseException:
+            self.unpacked.close()
+            raise
+
+    def _declare(self, interface, parameters, start, step_size, tolerance, instance_name, logging, vectors, observe,
+                 validate, limits):
+        self.path, md = self.unpacked.path, self.unpacked.md
         self.validate = validate
         self.md = md
         self.version = md.fmiVersion[0]
@@ -141,10 +170,14 @@ class FmuBlock(Block):
                            for v in md.modelVariables if v.causality == "structuralParameter"}
         for name, value in self.parameter_values.items():  # their sizes, now that the structure is known
             self._values_of(self.by_name[name], value)
+        values = sum(self.size(v) for v in md.modelVariables)
+        if values > limits.variables:
+            raise FmuError(f"{self.path.name!r}: its variables hold {values} values (their arrays' sizes), more than "
+                           f"the limit of {limits.variables} ({Budget.how_to_raise('variables')})")
         self._ports(vectors, observe)
         for name, value in (start or {}).items():
             self.set_start(name, value)
-        self.fmu, self.folder, self.log = None, None, []
+        self.fmu, self.log = None, []
         self._t_stop, self._stop_message = inf, None  # where the FMU ended the simulation (see the module)
         if interface == "cs":
             step = step_size if step_size is not None else (
@@ -280,9 +313,16 @@ class FmuBlock(Block):
         return f"FmuBlock {self.name!r} ({self.path.name})" if self.name else f"FmuBlock ({self.path.name})"
 
     # -- life cycle ------------------------------------------------------------------
+    @property
+    def folder(self):
+        """Where the FMU is unpacked (from construction to :meth:`close`)."""
+        return self.unpacked.folder
+
     def start(self, t0: float) -> None:
         self.stop()
-        self.folder = unpack(self.path)
+        if self.unpacked.closed:
+            raise FmuError(f"{self.describe()}: its unpacked files are gone (close() was called, or the folder "
+                           f"{str(self.folder)!r} was removed); make the block again")
         try:
             self._instantiate(float(t0))
         except Exception:
@@ -371,22 +411,24 @@ class FmuBlock(Block):
         self._f_time, self._f_setx, self._f_dx, self._f_z = self._fmi.continuous_time_functions()
 
     def stop(self) -> None:
-        fmu, fmi, self.fmu, self._fmi = self.fmu, self._fmi, None, None
-        try:
-            if fmu is not None:
-                fmi = fmi or self._fmi_class(fmu, self._check)
-                try:
-                    fmi.terminate()
-                except Exception:  # noqa: BLE001 - an FMU in error may refuse; free it anyway
-                    pass
-                try:
-                    fmi.free_instance()
-                finally:
-                    release(fmu)
-                    fmu.freeLibrary()
-        finally:
-            remove_unpacked(self.folder)
-            self.folder = None
+        """Terminate and free the instance (the unpacked files stay, for the next start)."""
+        fmu, fmi, self.fmu, self._fmi = getattr(self, "fmu", None), getattr(self, "_fmi", None), None, None
+        if fmu is not None:
+            fmi = fmi or self._fmi_class(fmu, self._check)
+            try:
+                fmi.terminate()
+            except Exception:  # noqa: BLE001 - an FMU in error may refuse; free it anyway
+                pass
+            try:
+                fmi.free_instance()
+            finally:
+                release(fmu)
+                fmu.freeLibrary()
+
+    def close(self) -> None:
+        """Stop, and remove the unpacked files (the block cannot start again)."""
+        self.stop()
+        self.unpacked.close()
 
     def __del__(self):
         try:

@@ -65,7 +65,7 @@ def test_round_trip_reproduces_the_native_block(fmus, name, version, interface):
         tol = 1e-9 if interface == "me" else 1e-6  # absolute, relative where the values exceed 1
         np.testing.assert_allclose(got[f"plant.{p.name}"], ref[f"plant.{p.name}"], rtol=tol, atol=tol,
                                    err_msg=p.name)
-    assert fmu.folder is None and fmu.fmu is None  # freed and removed after the run
+    assert fmu.fmu is None and fmu.folder.is_dir()  # freed after the run; unpacked once, kept for the next start
 
 
 def _fmpy_table(t, columns):
@@ -166,7 +166,7 @@ class _RaiseAt(Block):
         return (u[0],)
 
 
-def test_instances_are_freed_and_folders_removed_when_a_run_fails(fmus):
+def test_instances_are_freed_when_a_run_fails_and_the_folder_goes_with_close(fmus):
     blk = FmuBlock(fmus[("pendulum", "2.0")], interface="cs")
     d = Diagram()
     d.add("p", blk)
@@ -180,7 +180,9 @@ def test_instances_are_freed_and_folders_removed_when_a_run_fails(fmus):
     with pytest.raises(SimulationError, match="stop here") as info:
         simulate(d, 1.0, H)
     assert info.value.result.time[-1] < 0.5
-    assert blk.fmu is None and blk.folder is None and seen and not seen[0].exists()
+    assert blk.fmu is None and seen and seen[0].is_dir()  # freed; the unpacked FMU kept for the next start
+    blk.close()
+    assert not seen[0].exists()
 
 
 def test_a_co_simulation_fmu_rolls_back_a_step(fmus):

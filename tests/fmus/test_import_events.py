@@ -75,7 +75,7 @@ def test_completed_integrator_step_ends_the_simulation(zoo, version):
     assert f"fmi{version[0]}CompletedIntegratorStep" in res.terminated
     assert res.time[-1] == pytest.approx(1.24)
     np.testing.assert_allclose(res["fmu.x"][:, 0], res.time, atol=1e-12)
-    assert blk.fmu is None and blk.folder is None
+    assert blk.fmu is None and not blk.unpacked.closed  # freed; the unpacked FMU kept
 
 
 @pytest.mark.parametrize("version", ["2.0", "3.0"])

@@ -168,7 +168,7 @@ def test_an_fmu_that_fails_in_do_step_is_named_with_its_log_and_the_result_kept(
     assert info.value.time == pytest.approx(0.5)
     np.testing.assert_allclose(info.value.result["failing.x"][:, 0], info.value.result.time, atol=1e-12)
     assert info.value.result.time[-1] == pytest.approx(0.5)
-    assert blk.fmu is None and blk.folder is None
+    assert blk.fmu is None and not blk.unpacked.closed  # freed; the unpacked FMU kept
 
 
 def test_a_binary_without_the_optional_functions_still_loads_and_runs(zoo):
@@ -316,4 +316,4 @@ def test_an_fmu_that_ends_the_simulation_ends_the_run_normally(zoo, version, int
     assert res.terminated is not None and "ended the simulation" in res.terminated, res.terminated
     assert res.time[-1] == pytest.approx(2.5) and res["fmu.counter"][-1, 0] == 3
     np.testing.assert_array_equal(res["fmu.counter"][:, 0], np.floor(res.time + 1e-9) + 1)
-    assert blk.fmu is None and blk.folder is None
+    assert blk.fmu is None and not blk.unpacked.closed  # freed; the unpacked FMU kept

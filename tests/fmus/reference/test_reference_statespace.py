@@ -96,7 +96,7 @@ def test_the_fmus_refusal_of_its_structural_parameters_is_one_line_quoting_it(re
     text = str(err.value)
     assert "\n" not in text and "FMU 'ss': fmi3SetUInt64 returned Error at t = 0 s" in text
     assert re.search(r"FMU log: \[Error\] logStatusError: Expected nValues >= \d but was \d\.", text), text
-    assert blk.fmu is None and blk.folder is None
+    assert blk.fmu is None and not blk.unpacked.closed  # freed; the unpacked FMU kept
 
 
 @pytest.mark.xfail(strict=True, raises=SimulationError,
