@@ -1,5 +1,5 @@
 """What every SSP file shares: the namespaces (with the prefixes real readers match literally), the
-error, and the scalar names of a block's ports.
+error, numbers read from attributes, and the scalar names of a block's ports.
 
 libcosim and Ecos read the XML with parsers that match ``ssd:``, ``ssc:``, ``ssv:`` and ``ssm:``
 as literal prefixes, so the files written here always declare exactly those prefixes.
@@ -7,11 +7,14 @@ as literal prefixes, so the files written here always declare exactly those pref
 
 from __future__ import annotations
 
+import math
 from xml.etree import ElementTree as ET
+
+from blocks.untrusted.shown import shown
 
 from ..errors import DiagramError
 
-__all__ = ["NS", "OSP", "SspError", "tag", "register_prefixes", "scalar_names"]
+__all__ = ["NS", "OSP", "SspError", "tag", "register_prefixes", "scalar_names", "number", "whole"]
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
@@ -26,6 +29,28 @@ OSP = ("com.opensimulationplatform", "http://opensimulationplatform.com/SSP/OSPA
 
 class SspError(DiagramError):
     """An SSP archive that cannot be written or read; the message names the block, element or file."""
+
+
+def number(text, what: str, positive: bool = False) -> float:
+    """An attribute's value ``text`` as a finite float (``positive``: above 0 too), or :class:`SspError`
+    naming ``what`` (the element and attribute) and the value."""
+    try:
+        value = float(text)
+    except (TypeError, ValueError):
+        raise SspError(f"{what}={shown(text)} is not a number") from None
+    if not math.isfinite(value):
+        raise SspError(f"{what}={shown(text)} is not a finite number")
+    if positive and not value > 0:
+        raise SspError(f"{what}={shown(text)} must be > 0")
+    return value
+
+
+def whole(text, what: str) -> int:
+    """An attribute's value ``text`` as an int, or :class:`SspError` naming ``what`` and the value."""
+    try:
+        return int(str(text).strip())
+    except (TypeError, ValueError):
+        raise SspError(f"{what}={shown(text)} is not a whole number") from None
 
 
 def tag(prefixed: str) -> str:

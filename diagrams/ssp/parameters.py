@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from xml.etree import ElementTree as ET
 
-from .common import NS, SspError, tag
+from .common import NS, SspError, number, tag, whole
 
 __all__ = ["SSV_TYPES", "parameter_set", "read_parameter_set", "read_mapping", "apply_mapping"]
 
@@ -52,10 +52,13 @@ def _value(p, where: str):
     for child in p:
         kind = child.tag.rpartition("}")[2]
         raw = child.get("value")
+        what = f"{where}: parameter {p.get('name')!r}: ssv:{kind} value"
+        if kind in ("Real", "Integer", "Boolean", "String", "Enumeration") and raw is None:
+            raise SspError(f"{where}: parameter {p.get('name')!r}: ssv:{kind} has no value attribute")
         if kind == "Real":
-            return float(raw)
+            return number(raw, what)
         if kind == "Integer":
-            return int(raw)
+            return whole(raw, what)
         if kind == "Boolean":
             return raw.strip().lower() in ("true", "1")
         if kind in ("String", "Enumeration"):
@@ -82,7 +85,9 @@ def read_mapping(root, where: str) -> dict[str, list[tuple[str, float, float]]]:
         for child in entry:
             kind = child.tag.rpartition("}")[2]
             if kind == "LinearTransformation":
-                factor, offset = float(child.get("factor", 1.0)), float(child.get("offset", 0.0))
+                what = f"{where}: mapping entry {entry.get('source')!r} -> {entry.get('target')!r}: ssc:LinearTransformation"
+                factor = number(child.get("factor", 1.0), f"{what} factor")
+                offset = number(child.get("offset", 0.0), f"{what} offset")
             elif kind != "Annotations":
                 raise SspError(f"{where}: mapping entry {entry.get('source')!r} -> {entry.get('target')!r}: "
                                f"ssc:{kind} is not supported (only ssc:LinearTransformation)")

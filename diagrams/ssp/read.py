@@ -31,28 +31,48 @@ What is not supported is refused with the element named: signal dictionaries, co
 FMUs, ``sourceBase="component"``, Boolean/Integer/Enumeration mapping transformations, ``inout``
 connectors, a wire from a system input straight to a system output, calculated-parameter propagation.
 The returned diagram carries ``diagram.experiment = {"t0", "t_end", "dt"}``.
+
+The archive is read as hostile (:mod:`blocks.untrusted`): checked from its central directory and unpacked
+within ``limits`` (one budget for the SSP and every FMU it holds); every XML file bounded and without a
+document type; every reference (a component's ``source``, a ParameterBinding's or ParameterMapping's
+``source``) resolved inside the archive after normalisation, or refused naming it without looking at what
+lies outside (``allow_outside=True`` reads files outside: absolute paths and ``file:`` URIs of the user's
+own); every number of the experiment, the annotations, the transformations and the units a finite number,
+the step positive, refused naming the attribute; the run the experiment asks for checked as ``simulate``
+checks it (:func:`diagrams.engine.limits.check_times`, :func:`~diagrams.engine.limits.check_log_size`:
+:class:`~diagrams.errors.RunRequestError`). Systems nest at most :data:`DEEPEST` levels. The unpacked
+folder lives as long as the FMUs loaded from it (an export of the diagram copies them from there), and
+goes at exit or on SIGTERM; on any error everything made is removed before the error is raised.
 """
 
 from __future__ import annotations
 
 import difflib
-import shutil
-import tempfile
 import warnings
-import weakref
 import zipfile
 from pathlib import Path
-from xml.etree import ElementTree as ET
+from types import SimpleNamespace
 
-from blocks import Constant, Gain, Offset
+from blocks import BlockError, Constant, Gain, Offset
+from blocks.untrusted.archive import Archive, ArchiveError, resolve
+from blocks.untrusted.limits import Budget, size
+from blocks.untrusted.scratch import Scratch
+from blocks.untrusted.shown import one_line, shown
+from blocks.untrusted.xml import XmlError, parse, read
 
-from ..graph import Diagram
-from .common import NS, SspError, tag
+from ..engine.compile import Signal
+from ..engine.limits import check_log_size, check_times
+from ..errors import DiagramError, RunRequestError
+from ..graph import Diagram, flatten
+from .common import NS, SspError, number, tag
 from .parameters import apply_mapping, read_mapping, read_parameter_set
 from .schema import validate as check_schema
 from .units import conversion, read_units, units_of_fmu
 
-__all__ = ["load_ssp"]
+__all__ = ["load_ssp", "DEEPEST"]
+
+#: levels of nested systems at most
+DEEPEST = 64
 
 _FMU_TYPE = "application/x-fmu-sharedlibrary"
 _IMPLEMENTATION = {"CoSimulation": "cs", "ModelExchange": "me", "any": "auto", None: "auto"}
@@ -66,15 +86,15 @@ def _local(el) -> str:
 
 def _prefixed(el) -> str:
     uri = el.tag[1:].partition("}")[0]
-    prefix = next((p for p, u in NS.items() if u == uri), "?")
-    return f"{prefix}:{_local(el)}"
+    prefix = next((p for p, u in NS.items() if u == uri), None)  # a tool's namespace: the local name
+    return f"{prefix}:{_local(el)}" if prefix else _local(el)
 
 
-def _parse(data: bytes, name: str):
+def _parse(data: bytes, name: str, limit: int):
     try:
-        return ET.fromstring(data)
-    except ET.ParseError as exc:
-        raise SspError(f"{name}: malformed XML: {exc}") from None
+        return parse(data, limit)
+    except XmlError as exc:
+        raise SspError(f"{name}: {exc}") from None
 
 
 def _step_from_annotations(*elements) -> float | None:
@@ -87,27 +107,45 @@ def _step_from_annotations(*elements) -> float | None:
         for node in anns.iter():
             for key in ("baseStepSize", "stepSize"):
                 if node.get(key) is not None:
-                    return float(node.get(key))
+                    return number(node.get(key), f"{_prefixed(node)} {key}", positive=True)
     return None
 
 
 class _Loader:
-    def __init__(self, folder: Path, validate: bool, units: dict):
+    def __init__(self, folder: Path, validate: bool, units: dict, budget: Budget, allow_outside: bool,
+                 scratch: Scratch | None):
         self.folder, self.validate, self.units = folder, validate, units
+        self.budget, self.allow_outside, self.scratch = budget, allow_outside, scratch
         self.ignored: list[str] = []
         self.fmu_steps: list[float] = []
         self.step: float | None = None
+        self.blocks: list = []  # the FmuBlocks made, closed if the load fails
+        self.validated: set[Path] = set()  # FMU files validated already (one file, one validation)
 
     # -- files -----------------------------------------------------------------------------
+    def resolve(self, source, where: str, what: str) -> Path:
+        """The file a reference of the SSD names (relative to the SSD, inside the archive), or SspError
+        naming it (:func:`blocks.untrusted.archive.resolve`)."""
+        try:
+            return resolve(self.folder, source, outside=self.allow_outside)
+        except ArchiveError as exc:
+            text, prefix = str(exc), f"reference {shown(source)}"
+            text = f"{what} {shown(source)}{text[len(prefix):]}" if text.startswith(prefix) else f"{what}: {text}"
+            if text.endswith("points outside the archive"):
+                text += "; load_ssp(..., allow_outside=True) reads files outside it"
+            raise SspError(f"{where}: {text}") from None
+
     def read_file(self, source: str, kind: str, where: str):
-        source = source.removeprefix("file:").removeprefix("./")
-        path = self.folder / source
-        if not path.is_file():
-            raise SspError(f"{where}: {source!r} is not in the archive")
-        data = path.read_bytes()
+        path = self.resolve(source, where, "its file")
+        try:
+            data = read(path, self.budget.limits.xml)
+        except FileNotFoundError:
+            raise SspError(f"{where}: {source!r} is not in the archive") from None
+        except (XmlError, OSError) as exc:
+            raise SspError(f"{where}: {shown(source)}: {exc}") from None
         if self.validate:
             check_schema(data, kind, source)
-        return _parse(data, source)
+        return _parse(data, source, self.budget.limits.xml)
 
     # -- parameters --------------------------------------------------------------------------
     def bindings(self, el, where: str) -> dict:
@@ -148,6 +186,8 @@ class _Loader:
     def system(self, el, path: tuple, inherited: dict, top: bool) -> Diagram:
         name = el.get("name")
         where = f"system {'/'.join(path) or name!r}"
+        if len(path) > DEEPEST:
+            raise SspError(f"{where}: systems nested more than {DEEPEST} levels deep")
         for child in el:
             if _local(child) not in {"Connectors", "ParameterBindings", "Elements", "Connections"} | _GEOMETRY:
                 raise SspError(f"{where}: {_prefixed(child)} is not supported")
@@ -213,7 +253,7 @@ class _Loader:
                     continue
                 value = blk.start_values.get(vs[0].name, vs[0].start)
                 hold = f"{cname}_{port}_start".replace(".", "_").replace("/", "_")
-                d.add(hold, Constant(float(value or 0.0)))
+                d.add(hold, Constant(_start(value, f"component {cname!r}: input {port!r}")))
                 d.connect((hold, "y"), (cname, port), check_units=False)
 
     def connectors(self, el, where: str, system: bool) -> dict:
@@ -240,15 +280,30 @@ class _Loader:
         if ctype != _FMU_TYPE:
             raise SspError(f"{where}: ssd:Component of type {ctype!r} is not supported (only FMUs, {_FMU_TYPE})")
         source = el.get("source", "")
-        file = self.folder / source
-        if not source or not file.is_file():
+        file = self.resolve(source, where, "its FMU") if source else None
+        if file is None or not file.is_file():
             raise SspError(f"{where}: its FMU {source!r} is not in the archive")
         implementation = el.get("implementation")
         if implementation not in _IMPLEMENTATION:
             raise SspError(f"{where}: implementation {implementation!r} is not supported")
-        from fmus.importer.archive import open_fmu
+        from fmus.importer.archive import FmuError, open_fmu
 
-        unpacked = open_fmu(file, self.validate)  # read once: the block takes it
+        validate = self.validate and file not in self.validated  # one file, one validation
+        try:
+            unpacked = open_fmu(file, validate, self.budget, keep=self.scratch)
+        except FmuError as exc:
+            raise SspError(f"{where}: {exc}") from None
+        if validate:
+            self.validated.add(file)
+        try:
+            return self._component(el, path, inherited, connections, where, name, source, implementation, unpacked)
+        except BaseException:
+            unpacked.close()
+            raise
+
+    def _component(self, el, path, inherited, connections, where, name, source, implementation, unpacked):
+        from fmus import FmuBlock
+
         md = unpacked.md
         variables = {v.name: v for v in md.modelVariables}
         self.units = {**units_of_fmu(md), **self.units}
@@ -282,18 +337,25 @@ class _Loader:
         if anns is not None:
             for node in anns.iter():
                 if _local(node) == "StepSizeHint" and node.get("value"):
-                    step = float(node.get("value"))
+                    step = number(node.get("value"), f"{where}: {_prefixed(node)} value", positive=True)
         interface = _IMPLEMENTATION[implementation]
         if step is None and self.step is not None and (interface == "cs" or (interface == "auto" and md.coSimulation)):
             step = self.step
         if md.defaultExperiment is not None and md.defaultExperiment.stepSize:
             self.fmu_steps.append(float(md.defaultExperiment.stepSize))
         try:
-            return FmuBlock(unpacked, interface=interface, parameters=parameters, start=start, step_size=step,
-                            observe=observe, validate=self.validate)
+            block = FmuBlock(unpacked, interface=interface, parameters=parameters, start=start, step_size=step,
+                             observe=observe, validate=self.validate)
         except Exception as exc:
-            unpacked.close()
-            raise SspError(f"{where}: {exc}") from exc
+            raise SspError(f"{where}: {one_line(exc)}") from exc
+        self.blocks.append(block)
+        return block
+
+    def close(self) -> None:
+        """After a failure: every FMU unpacked so far removed."""
+        for block in self.blocks:
+            block.close()
+        self.blocks.clear()
 
     # -- connections --------------------------------------------------------------------------
     def transformation(self, c, start_unit, end_unit, where) -> tuple[float, float]:
@@ -307,7 +369,8 @@ class _Loader:
         for t in c:
             kind = _local(t)
             if kind == "LinearTransformation":
-                f, o = float(t.get("factor", 1.0)), float(t.get("offset", 0.0))
+                f = number(t.get("factor", 1.0), f"{what}: ssc:LinearTransformation factor")
+                o = number(t.get("offset", 0.0), f"{what}: ssc:LinearTransformation offset")
                 k, b = f * k, f * b + o
             elif kind not in _GEOMETRY:
                 raise SspError(f"{what}: {_prefixed(t)} is not supported (only ssc:LinearTransformation)")
@@ -357,7 +420,7 @@ class _Loader:
         for sc, targets in exposed_in.items():
             if top:
                 cname = sc.replace(".", "_")
-                d.add(cname, Constant(float(own_values.get(sc, 0.0))))
+                d.add(cname, Constant(_start(own_values.get(sc, 0.0), f"{where}: input connector {sc!r}")))
                 for t in targets:
                     d.connect((cname, "y"), t, check_units=False)
             else:
@@ -392,63 +455,135 @@ class _Loader:
         return new_src, dst_after
 
 
-def _open(path: Path) -> tuple[Path, bytes, Path | None]:
-    """(folder, SSD bytes, temporary folder to remove) of an .ssp archive or an .ssd file."""
+def _start(value, what: str):
+    """A start value (a number, a bool, an FMU's start attribute: one number or an FMI 3.0 array's) as what a
+    Constant holds; SspError naming ``what`` if it is not numbers."""
+    if value is None:
+        return 0.0
+    if isinstance(value, (bool, int, float)):
+        values = [float(value)]
+    else:  # an FMU's attribute: numbers, or FMI's Booleans
+        booleans = {"true": 1.0, "false": 0.0}
+        values = [booleans[v.lower()] if v.lower() in booleans else number(v, f"{what}: start value")
+                  for v in str(value).split()] or [0.0]
+    for v in values:
+        number(v, f"{what}: start value")
+    return values[0] if len(values) == 1 else values
+
+
+def _open(path: Path, budget: Budget) -> tuple[Path, bytes, Scratch | None]:
+    """(folder, SSD bytes, the scratch folder it is unpacked in) of an .ssp archive or an .ssd file."""
     if not path.is_file():
         raise SspError(f"no SSP file at {str(path)!r}")
-    if zipfile.is_zipfile(path):
-        folder = Path(tempfile.mkdtemp(prefix=f"ssp_{path.stem}_"))
+    limit = budget.limits.xml
+    if not zipfile.is_zipfile(path):
         try:
-            with zipfile.ZipFile(path) as z:
-                if "SystemStructure.ssd" not in z.namelist():
-                    raise SspError(f"{path.name!r} is not an SSP: the archive has no SystemStructure.ssd at its root")
-                z.extractall(folder)
-        except Exception:
-            shutil.rmtree(folder, ignore_errors=True)
+            return path.parent, read(path, limit), None
+        except (XmlError, OSError) as exc:
+            raise SspError(f"{path.name}: {exc}") from None
+    try:
+        archive = Archive(path, budget)
+    except ArchiveError as exc:
+        raise SspError(f"{path.name!r}: {exc}") from None
+    with archive:
+        declared = archive.size_of("SystemStructure.ssd")
+        if declared is None:
+            raise SspError(f"{path.name!r} is not an SSP: the archive has no SystemStructure.ssd at its root")
+        if declared > limit:
+            raise SspError(f"{path.name!r}: its SystemStructure.ssd is {size(declared)}, more than the {size(limit)} "
+                           f"an XML document may have ({Budget.how_to_raise('xml')})")
+        scratch = Scratch(f"ssp-{path.stem}")
+        try:
+            archive.unpack(scratch.path)
+            return scratch.path, read(scratch.path / "SystemStructure.ssd", limit), scratch
+        except (ArchiveError, XmlError, OSError) as exc:
+            scratch.remove()
+            raise SspError(f"{path.name!r}: {exc}") from None
+        except BaseException:
+            scratch.remove()
             raise
-        return folder, (folder / "SystemStructure.ssd").read_bytes(), folder
-    return path.parent, path.read_bytes(), None
 
 
-def load_ssp(path, validate: bool = True, dt: float | None = None) -> Diagram:
+def _experiment(experiment, name: str) -> tuple[float, float | None]:
+    """(startTime, stopTime or None) of the ssd:DefaultExperiment, finite numbers."""
+    if experiment is None:
+        return 0.0, None
+    t0 = number(experiment.get("startTime", 0.0), f"{name}: ssd:DefaultExperiment startTime")
+    stop = experiment.get("stopTime")
+    return t0, (None if not stop else number(stop, f"{name}: ssd:DefaultExperiment stopTime"))
+
+
+def _check_run(diagram: Diagram, t0: float, t_end: float, dt: float, name: str) -> None:
+    """The run the experiment asks for, checked as simulate checks it: finite times, a step no longer than
+    the run, a log (of every output, as the Python loop that runs FMUs holds it) that fits in memory."""
+    try:
+        check_times(t0, t_end, dt)
+        flat = flatten(diagram)
+        signals = [Signal(b, p.name, p.size, p.unit) for b, blk in flat.blocks.items() for p in blk.outputs]
+        check_log_size(SimpleNamespace(signals=signals), (t_end - t0) / dt + 2, None, native=False)
+    except RunRequestError as exc:
+        raise RunRequestError(f"{name}: its experiment (t0 = {t0:g} s, t_end = {t_end:g} s, dt = {dt:g} s): "
+                              f"{exc}") from None
+
+
+def load_ssp(path, validate: bool = True, dt: float | None = None, allow_outside: bool = False,
+             limits=None) -> Diagram:
     """The SSP archive (or ``.ssd`` file) ``path`` as a diagram (see the module docstring).
 
     validate : check the SSD, SSV and SSM files against the SSP 1.0 schemas and every FMU against the
         FMI rules (``FmuBlock(..., validate=...)``); ``False`` reads what breaks a rule that does not
         stop it running.
     dt : the master step where the SSP gives none (a tool's annotation wins).
+    allow_outside : read the files that references name outside the archive (absolute paths, ``..``,
+        ``file:`` URIs); by default such a reference is refused, naming it.
+    limits : what reading the archive and its FMUs may cost, all of them together
+        (:mod:`blocks.untrusted.limits`), e.g. ``{"unpacked": 4 << 30}``.
+
+    Errors are one line: :class:`SspError` (a :class:`~diagrams.errors.DiagramError`) naming the file,
+    element or reference, or :class:`~diagrams.errors.RunRequestError` for a run that cannot be done.
     """
     path = Path(path)
-    folder, data, tmp = _open(path)
+    budget = Budget.of(limits)
+    folder, data, scratch = _open(path, budget)
+    loader = None
+    name = f"{path.name}: SystemStructure.ssd" if scratch is not None else path.name
     try:
-        name = f"{path.name}: SystemStructure.ssd" if tmp else path.name
-        root = _parse(data, name)
-        if root.tag != tag("ssd:SystemStructureDescription"):
-            raise SspError(f"{name}: the root element is {root.tag}, not ssd:SystemStructureDescription")
-        if validate:
-            check_schema(data, "ssd", name)
-        system = root.find("ssd:System", NS)
-        if system is None:
-            raise SspError(f"{name}: no ssd:System element")
-        loader = _Loader(folder, validate, read_units(root.find("ssd:Units", NS)))
-        experiment = root.find("ssd:DefaultExperiment", NS)
-        loader.step = _step_from_annotations(experiment, system)
-        if loader.step is None and dt is not None:
-            loader.step = float(dt)
-        diagram = loader.system(system, (), {}, top=True)
-    except Exception:
-        if tmp is not None:
-            shutil.rmtree(tmp, ignore_errors=True)
+        try:
+            root = _parse(data, name, budget.limits.xml)
+            if root.tag != tag("ssd:SystemStructureDescription"):
+                raise SspError(f"{name}: the root element is {shown(root.tag)}, not ssd:SystemStructureDescription")
+            if validate:
+                check_schema(data, "ssd", name)
+            system = root.find("ssd:System", NS)
+            if system is None:
+                raise SspError(f"{name}: no ssd:System element")
+            loader = _Loader(folder, validate, read_units(root.find("ssd:Units", NS)), budget, allow_outside, scratch)
+            experiment = root.find("ssd:DefaultExperiment", NS)
+            loader.step = _step_from_annotations(experiment, system)
+            if loader.step is None and dt is not None:
+                loader.step = number(dt, "dt", positive=True)
+            diagram = loader.system(system, (), {}, top=True)
+            step = loader.step or (min(loader.fmu_steps) if loader.fmu_steps else None)
+            if step is None:
+                raise SspError(f"{path.name}: no step size in the SSP or its FMUs; pass load_ssp(..., dt=...)")
+            t0, t_end = _experiment(experiment, name)
+            t_end = t0 + 1.0 if t_end is None else t_end
+            _check_run(diagram, t0, t_end, step, path.name)
+        except (SspError, RunRequestError):
+            raise
+        except DiagramError as exc:  # the diagram's own (a wire it refuses): one line naming it already
+            raise SspError(f"{path.name}: {one_line(exc)}") from None
+        except (BlockError, ArchiveError, XmlError, ValueError, TypeError, KeyError, IndexError, AttributeError,
+                OverflowError, ZeroDivisionError, RecursionError) as exc:  # what no check above foresaw
+            raise SspError(f"{path.name}: {type(exc).__name__}: {one_line(exc)}") from None
+    except BaseException:
+        if loader is not None:
+            loader.close()
+        if scratch is not None:
+            scratch.remove()
         raise
     if loader.ignored:
         warnings.warn(f"{path.name}: parameter values matching no variable, ignored as the SSP standard says: "
                       f"{', '.join(loader.ignored)}", stacklevel=2)
-    step = loader.step or (min(loader.fmu_steps) if loader.fmu_steps else None)
-    if step is None:
-        raise SspError(f"{path.name}: no step size in the SSP or its FMUs; pass load_ssp(..., dt=...)")
-    t0 = float(experiment.get("startTime", 0.0)) if experiment is not None else 0.0
-    t_end = float(experiment.get("stopTime")) if experiment is not None and experiment.get("stopTime") else t0 + 1.0
     diagram.experiment = {"t0": t0, "t_end": t_end, "dt": step}
-    if tmp is not None:
-        weakref.finalize(diagram, shutil.rmtree, tmp, True)
     return diagram

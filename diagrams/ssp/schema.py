@@ -3,6 +3,8 @@ them in ``fmpy/ssp/schema``; pyssp-standard ships the same files).
 
 :func:`validate` checks one document and raises :class:`~.common.SspError` naming the file, the line and
 the schema's message; every archive :func:`~diagrams.ssp.export_ssp` writes is checked before it is saved.
+The parser resolves no entity and loads nothing (what :func:`~diagrams.ssp.load_ssp` reads is checked for a
+document type declaration before, :mod:`blocks.untrusted.xml`).
 """
 
 from __future__ import annotations
@@ -37,8 +39,9 @@ def validate(xml: bytes, kind: str, name: str) -> None:
     against its SSP 1.0 schema."""
     from lxml import etree
 
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False)  # nothing from outside
     try:
-        root = etree.fromstring(xml)
+        root = etree.fromstring(xml, parser)
     except etree.XMLSyntaxError as exc:
         raise SspError(f"{name}: malformed XML: {exc}") from None
     schema = _schema(kind)

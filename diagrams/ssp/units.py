@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from xml.etree import ElementTree as ET
 
-from .common import NS, SspError, tag
+from .common import NS, SspError, number, tag, whole
 
 __all__ = ["EXPONENTS", "Unit", "units_of_fmu", "read_units", "write_units", "conversion"]
 
@@ -58,8 +58,12 @@ def read_units(units_element) -> dict[str, Unit]:
     for u in units_element.findall("ssc:Unit", NS):
         b = u.find("ssc:BaseUnit", NS)
         attrs = {} if b is None else b.attrib
-        out[u.get("name")] = Unit.make([attrs.get(e, 0) for e in EXPONENTS], attrs.get("factor", 1.0),
-                                       attrs.get("offset", 0.0))
+        what = f"unit {u.get('name')!r}: ssc:BaseUnit"
+        factor = number(attrs.get("factor", 1.0), f"{what} factor")
+        if factor == 0.0:
+            raise SspError(f"{what} factor=0: a unit's factor must not be zero")
+        out[u.get("name")] = Unit.make([whole(attrs.get(e, 0), f"{what} {e}") for e in EXPONENTS], factor,
+                                       number(attrs.get("offset", 0.0), f"{what} offset"))
     return out
 
 
