@@ -172,7 +172,7 @@ class Archive:
                                    f"({Budget.how_to_raise('ratio')})")
             declared += info.file_size
             self.files[name] = info
-        for name in self.files:
+        for name in list(self.files) + list(self.folders):  # every folder above a file or a folder entry
             parents = PurePosixPath(name).parents
             self.folders.update(str(p) for p in parents if str(p) != ".")
         clash = next((n for n in self.files if n.casefold() in {f.casefold() for f in self.folders}), None)

@@ -261,6 +261,8 @@ class _Loader:
         cons = el.find("ssd:Connectors", NS)
         for c in [] if cons is None else cons.findall("ssd:Connector", NS):
             kind = c.get("kind")
+            if not c.get("name"):
+                raise SspError(f"{where}: an ssd:Connector without a name")
             if kind == "inout":
                 raise SspError(f"{where}: connector {c.get('name')!r} of kind 'inout' is not supported")
             unit = None

@@ -34,10 +34,11 @@ def _refused(tmp_path, entries, match, budget=None, **kw):
 
 def test_an_archive_unpacks_and_is_charged_to_its_budget(tmp_path):
     budget = Budget()
-    out = _unpack(tmp_path, [stored("a.txt", b"hello"), deflated("b/c.txt", b"x" * 5000), stored("d/", b"")], budget)
+    out = _unpack(tmp_path, [stored("a.txt", b"hello"), deflated("b/c.txt", b"x" * 5000), stored("d/", b""),
+                             stored("e/f/ /", b"")], budget)
     assert (out / "a.txt").read_bytes() == b"hello" and (out / "b" / "c.txt").read_bytes() == b"x" * 5000
-    assert (out / "d").is_dir()
-    assert budget.bytes == 5005 and budget.entries == 3
+    assert (out / "d").is_dir() and (out / "e" / "f" / " ").is_dir()
+    assert budget.bytes == 5005 and budget.entries == 4
     assert oct((out / "a.txt").stat().st_mode & 0o777) == "0o600"
 
 
