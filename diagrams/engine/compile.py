@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from blocks.core import Block
+from blocks.dtypes import zero
 
 from ..errors import AlgebraicLoopError, AlgebraicLoopWarning, DiagramError
 from ..graph import Diagram, flatten
@@ -52,8 +53,12 @@ class Signal:
         return f"{self.block}.{self.port}"
 
 
-def _steps(value: float, dt: float, what: str) -> int:
+def _steps(value: float, dt: float, what: str, least: int = 0) -> int:
+    """``value`` in master steps (at least ``least``), or DiagramError naming ``what``."""
     n = round(value / dt)
+    if n < least:
+        raise DiagramError(f"{what} = {value:g} s is shorter than the master step dt = {dt:g} s: a sampled block "
+                           "is hit at most once a master step")
     if abs(n * dt - value) > 1e-9 * max(abs(value), dt):
         raise DiagramError(f"{what} = {value:g} s is not a multiple of the master step dt = {dt:g} s")
     return n
@@ -131,7 +136,7 @@ class Compiled:
             blk = self.blocks[b]
             if not self.period[b] > 0:
                 raise DiagramError(f"{blk.describe()}: sample time {blk.sample_time!r} must be > 0")
-            self.timing[b] = (_steps(self.period[b], self.dt, f"sample time of block {b!r}"),
+            self.timing[b] = (_steps(self.period[b], self.dt, f"sample time of block {b!r}", least=1),
                               _steps(blk.offset, self.dt, f"offset of block {b!r}"))
         self.cosim_blocks = [b for b in self.sampled if self.blocks[b].cosim]
         self.hybrid = [b for b, blk in self.blocks.items() if blk.hybrid]
@@ -224,7 +229,7 @@ class Compiled:
             if xd0 is not None:
                 firstcheck.check_vector(blk, "initial_state", xd0, blk.n_dstates, "discrete states")
             self.XD[idx[b]] = None if xd0 is None else list(map(float, xd0))
-            self.H[idx[b]] = tuple([0.0] * p.size for p in blk.outputs)  # held until the first hit
+            self.H[idx[b]] = tuple([zero(p.dtype)] * p.size for p in blk.outputs)  # held until the first hit
         x = []
         for b, (a, c) in self.state_slice.items():
             x0 = np.asarray(self.blocks[b].initial_state(), dtype=float).ravel()

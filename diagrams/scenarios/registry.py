@@ -13,16 +13,18 @@ one :func:`~diagrams.simulate` call.
 from __future__ import annotations
 
 import ast
-import json
+import math
 from dataclasses import dataclass, field
 from importlib import import_module
 from pathlib import Path
 from typing import Callable
 
 from .index import INDEX
+from .jsonfiles import dumps, write_atomic
 from .parameters import Param, ParameterValueError
 
-__all__ = ["Scenario", "register", "get", "names", "describe", "show", "run_scenario", "parse_overrides", "ScenarioError", "jsonable"]
+__all__ = ["Scenario", "register", "get", "names", "describe", "show", "run_scenario", "parse_overrides", "ScenarioError", "jsonable",
+           "MAX_STEPS", "MAX_VALUE_CHARS"]
 
 
 class ScenarioError(ValueError):
@@ -37,7 +39,9 @@ class Scenario:
 
     ``defaults`` maps each parameter to its default or to a :class:`~.parameters.Param` (default,
     unit, range, one line); every value given for a parameter is checked against it (its kind is
-    the default's)."""
+    the default's). ``check(params) -> None or why`` refuses values that do not go together (a
+    horizon longer than another, a sample time below the master step) before anything is built.
+    :meth:`variants` builds and refuses a run of more than :data:`MAX_STEPS` master steps."""
 
     name: str
     description: str
@@ -47,6 +51,7 @@ class Scenario:
     figures: Callable | None = None
     thesis: dict = field(default_factory=dict)
     readings: dict = field(default_factory=dict)
+    check: Callable | None = None
 
     def __post_init__(self):
         self.specs = {k: v if isinstance(v, Param) else Param(v) for k, v in self.defaults.items()}
@@ -62,7 +67,29 @@ class Scenario:
                 p[k] = self.specs[k].check(self.name, k, v)
             except ParameterValueError as e:
                 raise ScenarioError(str(e)) from None
+        why = self.check(p) if self.check else None
+        if why:
+            raise ScenarioError(f"scenario {self.name!r}: {why}")
         return p
+
+    def variants(self, params: dict) -> dict:
+        """``build(params)``, each variant's run checked: at most :data:`MAX_STEPS` master steps."""
+        variants = self.build(params)
+        for name, (_, sim) in variants.items():
+            t0, t_end, dt = sim.get("t0", 0.0), sim.get("t_end"), sim.get("dt")
+            if all(isinstance(v, (int, float)) and math.isfinite(v) for v in (t0, t_end, dt)) and dt > 0:
+                steps = (t_end - t0) / dt
+                if steps > MAX_STEPS:
+                    raise ScenarioError(
+                        f"scenario {self.name!r}, variant {name!r}: {steps:.4g} master steps (t_end - t0 = "
+                        f"{t_end - t0:g} s at dt = {dt:g} s), more than the limit of {MAX_STEPS:.0e}: choose a "
+                        "larger dt or a shorter run (or call diagrams.simulate yourself)")
+        return variants
+
+
+#: The most master steps a scenario's run may take (:meth:`Scenario.variants`): hours in C, days in
+#: Python; a dt or t_end beyond it is a typing error, refused before anything runs.
+MAX_STEPS = 10 ** 9
 
 
 _REGISTRY: dict[str, Scenario] = {}
@@ -103,23 +130,33 @@ def show(name: str) -> str:
     w = [max(len(r[i]) for r in rows) for i in range(3)]
     lines = [f"{sc.name}: {sc.description}", "", "parameters (--set NAME=VALUE):"]
     lines += [f"  {k:{w[0]}s}  {d:{w[1]}s}  {a:{w[2]}s}  {doc}".rstrip() for k, d, a, doc in rows]
-    lines += ["", "variants: " + ", ".join(sc.build(sc.params()))]
+    lines += ["", "variants: " + ", ".join(sc.variants(sc.params()))]
     return "\n".join(lines)
 
 
+#: The longest ``--set`` value read (a parameter is a number, a word or a short list).
+MAX_VALUE_CHARS = 10_000
+
+
 def parse_overrides(items) -> dict:
-    """``["k=2", "mode='fast'", "gains=[1, 2]"]`` -> dict (Python literals; bare words are strings)."""
+    """``["k=2", "mode='fast'", "gains=[1, 2]"]`` -> dict (Python literals; bare words are strings).
+    A value longer than :data:`MAX_VALUE_CHARS` or nested too deep to read is refused (ScenarioError)."""
     out = {}
     for item in items or ():
         key, eq, text = item.partition("=")
         if not eq or not key.strip():
-            raise ScenarioError(f"--set {item!r} must be written name=value")
+            raise ScenarioError(f"--set {item[:80]!r} must be written name=value")
+        if len(text) > MAX_VALUE_CHARS:
+            raise ScenarioError(f"--set {key.strip()[:80]!r}: the value has {len(text)} characters, more than "
+                                f"{MAX_VALUE_CHARS}")
         try:
             value = ast.literal_eval(text.strip())
-        except (ValueError, SyntaxError):
+        except (ValueError, SyntaxError, TypeError):
             value = text.strip()
             if value.lower() in _NON_FINITE:  # typed as numbers, refused as such by the parameter's check
                 value = float(value)
+        except (RecursionError, MemoryError):
+            raise ScenarioError(f"--set {key.strip()[:80]!r}: the value is nested too deep to read") from None
         out[key.strip()] = value
     return out
 
@@ -132,13 +169,14 @@ def run_scenario(name: str, overrides: dict | None = None, out_dir=None, figures
     ``backend`` is :func:`~diagrams.engine.simulate`'s.
 
     Files: ``result.csv`` (or ``result_<variant>.csv`` for several variants),
-    ``metrics.json``, and the scenario's PNG figures.
+    ``metrics.json`` (strict JSON, a non-finite number ``null`` and named in ``"non_finite"``:
+    :mod:`.jsonfiles`), and the scenario's PNG figures.
     """
     from ..engine import simulate
 
     sc = get(name)
     params = sc.params(overrides)
-    variants = sc.build(params)
+    variants = sc.variants(params)
     results = {}
     for vname, (diagram, sim) in variants.items():
         tell = None if on_time is None else (lambda t, t_end, v=vname: on_time(v, t, t_end))
@@ -159,7 +197,7 @@ def run_scenario(name: str, overrides: dict | None = None, out_dir=None, figures
         for vname, res in results.items():
             fname = "result.csv" if len(results) == 1 else f"result_{vname}.csv"
             paths.append(res.to_csv(out / fname))
-        (out / "metrics.json").write_text(json.dumps(jsonable(metrics), indent=2) + "\n")
+        write_atomic(out / "metrics.json", dumps(jsonable(metrics), indent=2))  # strict JSON (jsonfiles)
         paths.append(out / "metrics.json")
         if figures and sc.figures:
             paths += sc.figures(params, results, out)
