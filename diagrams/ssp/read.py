@@ -39,7 +39,8 @@ document type; every reference (a component's ``source``, a ParameterBinding's o
 lies outside (``allow_outside=True`` reads files outside: absolute paths and ``file:`` URIs of the user's
 own); every number of the experiment, the annotations, the transformations and the units a finite number,
 the step positive, refused naming the attribute; the run the experiment asks for checked as ``simulate``
-checks it (:func:`diagrams.engine.limits.check_times`, :func:`~diagrams.engine.limits.check_log_size`:
+checks it (:func:`diagrams.engine.limits.check_times`, :func:`~diagrams.engine.limits.check_log_size`,
+:func:`~diagrams.engine.limits.check_steps`:
 :class:`~diagrams.errors.RunRequestError`). Systems nest at most :data:`DEEPEST` levels. The unpacked
 folder lives as long as the FMUs loaded from it (an export of the diagram copies them from there), and
 goes at exit or on SIGTERM; on any error everything made is removed before the error is raised.
@@ -61,7 +62,7 @@ from blocks.untrusted.shown import one_line, shown
 from blocks.untrusted.xml import XmlError, parse, read
 
 from ..engine.compile import Signal
-from ..engine.limits import check_log_size, check_times
+from ..engine.limits import check_log_size, check_steps, check_times
 from ..errors import DiagramError, RunRequestError
 from ..graph import Diagram, flatten
 from .common import NS, SspError, number, tag
@@ -517,12 +518,14 @@ def _experiment(experiment, name: str) -> tuple[float, float | None]:
 
 def _check_run(diagram: Diagram, t0: float, t_end: float, dt: float, name: str) -> None:
     """The run the experiment asks for, checked as simulate checks it: finite times, a step no longer than
-    the run, a log (of every output, as the Python loop that runs FMUs holds it) that fits in memory."""
+    the run, a log (of every output, as the Python loop that runs FMUs holds it) that fits in memory, at
+    most MAX_STEPS steps."""
     try:
         check_times(t0, t_end, dt)
         flat = flatten(diagram)
         signals = [Signal(b, p.name, p.size, p.unit) for b, blk in flat.blocks.items() for p in blk.outputs]
         check_log_size(SimpleNamespace(signals=signals), (t_end - t0) / dt + 2, None, native=False)
+        check_steps((t_end - t0) / dt, dt)
     except RunRequestError as exc:
         raise RunRequestError(f"{name}: its experiment (t0 = {t0:g} s, t_end = {t_end:g} s, dt = {dt:g} s): "
                               f"{exc}") from None

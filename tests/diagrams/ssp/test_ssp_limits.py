@@ -119,3 +119,28 @@ def test_the_no_step_size_error_leaves_no_folder(fmu, tmp_path, tmp):
 
     gc.collect()
     assert not folder.exists() and not ssp_folder.exists() and tree(tmp) == set()
+
+
+def test_many_steps_that_log_little_are_refused_too(fmu, tmp_path, tmp, monkeypatch):
+    from diagrams.engine import limits
+
+    monkeypatch.setattr(limits, "MAX_STEPS", 1000)
+    with pytest.raises(RunRequestError, match=r"the run would take 1e\+04 master steps of dt = 0.0001 s, more than "
+                                              r"the limit"):
+        load_ssp(_ssp(tmp_path / "steps.ssp", fmu, ssd(step="1e-4")))
+    assert tree(tmp) == set()
+
+
+def test_run_ssp_refuses_a_hostile_archive_in_one_line(fmu, tmp_path, tmp, capsys):
+    from diagrams.__main__ import main
+
+    outside = _ssp(tmp_path / "out.ssp", fmu, ssd(source=str(fmu)))
+    assert main(["run-ssp", str(outside), "--out", str(tmp_path / "o1")]) == 1
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("error: component 'a': its FMU") and "points outside the archive" in err
+    assert "\n" not in err
+    forever = _ssp(tmp_path / "forever.ssp", fmu, ssd(stop="1e300"))
+    assert main(["run-ssp", str(forever), "--out", str(tmp_path / "o2")]) == 2  # a run that cannot be done
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("error: forever.ssp: its experiment") and "\n" not in err
+    assert tree(tmp) == set() and not (tmp_path / "o1").exists()
