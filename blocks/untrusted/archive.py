@@ -9,9 +9,11 @@ What :class:`Archive` refuses, with the entry named, before one byte is written:
 * names that leave the folder or mean one thing here and another elsewhere: absolute (``/x``, ``C:x``),
   with a ``..`` part, a backslash (a folder separator to Windows tools; the zip format says ``/``), a NUL,
   a name longer than :data:`LONGEST_NAME` characters or a part longer than 255 bytes;
-* an archive that says two things: an entry twice (the same name, or names equal but for case or ``./``:
-  tools disagree on which one counts), an entry that is both a file and a folder, entries whose data
-  overlap (the quoted-overlap zip bomb);
+* an archive that says two things: an entry twice holding other bytes (the same name, or names equal but
+  for case or ``./``: tools disagree on which one counts), an entry that is both a file and a folder,
+  entries whose data overlap (the quoted-overlap zip bomb). An entry twice with the same bytes says one
+  thing (the Reference FMUs' CMake writes ``extra/`` twice): it is written once, its copy compared byte for
+  byte with it (a CRC is easy to forge); a folder named twice is made once;
 * a symbolic link, an encrypted entry, a compression method other than stored or deflate (the two FMI
   and SSP allow);
 * declared sizes beyond the budget's bytes, or an entry more than ``ratio`` times its compressed size.
@@ -143,33 +145,40 @@ class Archive:
                                f"{limits.entries} ({Budget.how_to_raise('entries')})")
         self.files: dict[str, zipfile.ZipInfo] = {}
         self.folders: set[str] = set()
-        seen: dict[str, str] = {}  # case-folded canonical name (no trailing /) -> the first entry's name
+        self._twins: list[tuple[str, zipfile.ZipInfo]] = []  # a file again, the same by its headers
+        self._case_twins: list[tuple[str, str]] = []  # two names equal but for case, the same by their headers
+        seen: dict[str, tuple[str, zipfile.ZipInfo]] = {}  # case-folded name -> (canonical name, its entry)
         declared = 0
         for info in infos:
             name = _canonical(info.orig_filename)  # zipfile cuts a name at a NUL; the check sees it whole
             what = f"entry {shown(info.filename)}"
-            key = name.rstrip("/").casefold()
-            if key in seen:
-                first = seen[key]
-                again = "again" if first == info.filename else f"as {shown(first)} too"
-                raise ArchiveError(f"{what} appears {again}: an archive that says two things (readers disagree "
-                                   "on which one counts)")
-            seen[key] = info.filename
             mode = info.external_attr >> 16
             if info.create_system == 3 and stat.S_ISLNK(mode):
                 raise ArchiveError(f"{what} is a symbolic link: refused (it could point anywhere)")
-            if name.endswith("/"):
+            folder = name.endswith("/")
+            if not folder:
+                self._check_file(info, what, limits)
+            key = name.rstrip("/").casefold()
+            if key in seen:
+                first, other = seen[key]
+                if folder and first.endswith("/"):
+                    continue  # a folder named twice says one thing
+                if not folder and not first.endswith("/") and (info.file_size, info.CRC) == (other.file_size,
+                                                                                             other.CRC):
+                    declared += info.file_size  # the same bytes by their headers: compared when unpacked
+                    if name == first:
+                        self._twins.append((name, info))
+                        continue
+                    self._case_twins.append((first, name))
+                else:
+                    again = "again" if first == name else f"as {shown(other.filename)} too"
+                    raise ArchiveError(f"{what} appears {again}, holding other bytes: an archive that says two "
+                                       "things (readers disagree on which one counts)")
+            else:
+                seen[key] = (name, info)
+            if folder:
                 self.folders.add(name.rstrip("/"))
                 continue
-            if info.flag_bits & 0x1:
-                raise ArchiveError(f"{what} is encrypted")
-            if info.compress_type not in _METHODS:
-                raise ArchiveError(f"{what} is compressed with method {info.compress_type}; FMI and SSP archives "
-                                   "use stored (0) or deflate (8) only")
-            if info.file_size > RATIO_FLOOR and info.file_size > limits.ratio * max(info.compress_size, 1):
-                raise ArchiveError(f"{what} would unpack to {size(info.file_size)} from {size(info.compress_size)}, "
-                                   f"more than {limits.ratio:g} times its compressed size: a zip bomb? "
-                                   f"({Budget.how_to_raise('ratio')})")
             declared += info.file_size
             self.files[name] = info
         for name in list(self.files) + list(self.folders):  # every folder above a file or a folder entry
@@ -184,6 +193,18 @@ class Archive:
                                f"left of the limit of {size(limits.unpacked)} ({Budget.how_to_raise('unpacked')})")
         self._check_overlaps(infos)
         self.declared = declared
+
+    @staticmethod
+    def _check_file(info, what: str, limits) -> None:
+        if info.flag_bits & 0x1:
+            raise ArchiveError(f"{what} is encrypted")
+        if info.compress_type not in _METHODS:
+            raise ArchiveError(f"{what} is compressed with method {info.compress_type}; FMI and SSP archives "
+                               "use stored (0) or deflate (8) only")
+        if info.file_size > RATIO_FLOOR and info.file_size > limits.ratio * max(info.compress_size, 1):
+            raise ArchiveError(f"{what} would unpack to {size(info.file_size)} from {size(info.compress_size)}, "
+                               f"more than {limits.ratio:g} times its compressed size: a zip bomb? "
+                               f"({Budget.how_to_raise('ratio')})")
 
     def _check_overlaps(self, infos) -> None:
         """Refuse entries whose data overlap (each entry's local header, name and data must end before the
@@ -216,9 +237,35 @@ class Archive:
         for name, info in self.files.items():
             left = budget.bytes_left() - written
             written += self._write(folder / name, info, left)
+        for name, info in self._twins:  # written once, if it is the same bytes indeed
+            with open(folder / name, "rb") as f:
+                same = self._same(info, f)
+            if not same:
+                raise ArchiveError(f"entry {shown(info.filename)} appears again, holding other bytes (its header "
+                                   "says the same size and CRC): an archive that says two things")
+        for first, second in self._case_twins:
+            with open(folder / second, "rb") as f:
+                same = self._same(self.files[first], f)
+            if not same:
+                raise ArchiveError(f"entry {shown(second)} appears as {shown(first)} too, holding other bytes: an "
+                                   "archive that says two things")
         budget.bytes += written
         budget.entries += len(self.zip.infolist())
         return written
+
+    def _same(self, info: zipfile.ZipInfo, f) -> bool:
+        """Whether the entry ``info`` holds the bytes of the open file ``f``."""
+        try:
+            with self.zip.open(info) as src:
+                while True:
+                    chunk = src.read(_CHUNK)
+                    if chunk != f.read(len(chunk)):
+                        return False
+                    if not chunk:
+                        return f.read(1) == b""
+        except (zipfile.BadZipFile, zlib.error, EOFError, OSError, ValueError, NotImplementedError, RuntimeError,
+                struct.error, MemoryError) as exc:
+            raise ArchiveError(f"entry {shown(info.filename)} cannot be unpacked ({one_line(exc)})") from None
 
     def _write(self, target: Path, info: zipfile.ZipInfo, left: int) -> int:
         what = f"entry {shown(info.filename)}"

@@ -14,7 +14,7 @@ accepts (``a.b[1,2]``, ``der(x)``) passes at once, and only the others go to FMP
 
 After parsing (:func:`check_values`, whatever ``validate`` says): value references in the 32-bit range
 the C functions take; start, min, max and nominal values numbers of their type (finite, as FMI requires:
-no ``NaN`` or ``INF``); array dimensions and structural sizes whole numbers within the limit; the number
+no ``NaN`` or ``INF``); array dimensions and the values that size them whole numbers within the limit; the number
 of event indicators within it; the default experiment's times finite and its step positive; unit factors
 finite and non-zero; model identifiers C identifiers (FMPy makes the binary's path of one: ``/x`` or
 ``../x`` would load a library from outside the FMU). Variables that say two things (one name or one value
@@ -160,6 +160,7 @@ def _finite(value) -> bool:
 def check_values(md, name: str, limits) -> None:
     """Raise :class:`~.errors.FmuError` naming the variable and attribute unless every value the importer
     takes from ``md`` is as the module docstring says."""
+    sizes = {d.valueReference for v in md.modelVariables for d in (v.dimensions or ()) if d.valueReference is not None}
     for v in md.modelVariables:
         what = f"{name!r}: variable {shown(v.name)}"
         vr = v.valueReference
@@ -170,10 +171,10 @@ def check_values(md, name: str, limits) -> None:
                 value = getattr(v, attr, None)
                 if value is not None and not _numbers(value, v.type):
                     raise FmuError(f"{what}: {attr}={shown(str(value))} is not a finite {v.type} value")
-        if v.causality == "structuralParameter" and v.start is not None and not _whole(v.start, limits.variables):
-            raise FmuError(f"{what}: a structural parameter (an array size) of start {shown(str(v.start))}, not a "
-                           f"whole number from 0 to the limit of {limits.variables} values "
-                           f"({Budget.how_to_raise('variables')})")
+        if v.valueReference in sizes and v.start is not None and not _whole(v.start, limits.variables):
+            raise FmuError(f"{what}: an array size (a dimension's value reference) of start "
+                           f"{shown(str(v.start))}, not a whole number from 0 to the limit of {limits.variables} "
+                           f"values ({Budget.how_to_raise('variables')})")
         for d in v.dimensions or ():
             if d.start is not None and not _whole(d.start, limits.variables):
                 raise FmuError(f"{what}: a dimension of start {shown(str(d.start))}, not a whole number from 0 to "

@@ -116,7 +116,7 @@ def test_array_sizes_and_event_indicators_are_bounded(tmp_path_factory, tmp_path
     md = _md(space).replace('name="n" valueReference="2" causality="structuralParameter"',
                             'name="n" valueReference="2" causality="structuralParameter"', 1)
     huge = md.replace('start="2"', 'start="1000000000"', 1)
-    with pytest.raises(FmuError, match=r"variable 'n': a structural parameter \(an array size\) of start "
+    with pytest.raises(FmuError, match=r"variable 'n': an array size \(a dimension's value reference\) of start "
                                        r"'1000000000', not a whole number from 0 to the limit of 100000 values"):
         FmuBlock(_with(space, tmp_path / "huge.fmu", huge), validate=False)
     events = _md(fmu).replace('numberOfEventIndicators="0"', 'numberOfEventIndicators="1000000000000"')

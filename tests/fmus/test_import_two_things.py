@@ -48,8 +48,8 @@ def _with(fmu, path, md=None, extra=()):
 def test_a_second_model_description_is_refused_naming_it(fmu, tmp_path, tmp):
     other = _md(fmu).replace('modelName="Integrator"', 'modelName="Impostor"')
     path = _with(fmu, tmp_path / "two.fmu", extra=[stored("modelDescription.xml", other.encode())])
-    with pytest.raises(FmuError, match=r"'two.fmu': entry 'modelDescription.xml' appears again: an archive that says "
-                                       r"two things"):
+    with pytest.raises(FmuError, match=r"'two.fmu': entry 'modelDescription.xml' appears again, holding other bytes: "
+                                       r"an archive that says two things"):
         FmuBlock(path)
     assert tree(tmp) == set()
 
@@ -59,9 +59,13 @@ def test_a_second_library_and_names_equal_but_for_case_are_refused(fmu, tmp_path
     path = _with(fmu, tmp_path / "libs.fmu", extra=[stored(library.name, b"\x7fELF another")])
     with pytest.raises(FmuError, match=rf"entry {library.name!r} appears again"):
         FmuBlock(path)
-    case = _with(fmu, tmp_path / "case.fmu", extra=[stored("ModelDescription.xml", _md(fmu).encode())])
-    with pytest.raises(FmuError, match=r"entry 'ModelDescription.xml' appears as 'modelDescription.xml' too"):
+    other = _md(fmu).replace('modelName="Integrator"', 'modelName="Impostor"')
+    case = _with(fmu, tmp_path / "case.fmu", extra=[stored("ModelDescription.xml", other.encode())])
+    with pytest.raises(FmuError, match=r"entry 'ModelDescription.xml' appears as 'modelDescription.xml' too, "
+                                       r"holding other bytes"):
         FmuBlock(case)
+    same = _with(fmu, tmp_path / "same.fmu", extra=[stored(library.name, library.payload)])
+    FmuBlock(same).close()  # the same library twice says one thing (the Reference FMUs' extra/ is there twice)
     assert tree(tmp) == set()
 
 
@@ -72,7 +76,8 @@ Y = ('<ScalarVariable name="y" valueReference="{vr}" causality="output" variabil
 def _with_y(fmu, vr: int, deps: str | None):
     md = _md(fmu).replace("  </ModelVariables>", "    " + Y.format(vr=vr) + "  </ModelVariables>")
     unknown = '<Unknown index="5"/>' if deps is None else f'<Unknown index="5" dependencies="{deps}"/>'
-    return md.replace('<Unknown index="3" dependencies="3"/>', f'<Unknown index="3" dependencies="3"/>\n      {unknown}')
+    old = '<Unknown index="3" dependencies="3"/>'
+    return md.replace(old, f"{old}\n      {unknown}")
 
 
 def test_an_output_on_the_inputs_reference_that_says_it_does_not_depend_on_it_is_refused(fmu, tmp_path, tmp):
@@ -95,8 +100,8 @@ def test_two_variables_that_can_both_be_set_cannot_be_aliases(fmu, tmp_path, tmp
     two_inputs = _md(fmu).replace(
         "  </ModelVariables>", '    <ScalarVariable name="v" valueReference="1" causality="input" '
         'variability="continuous"><Real start="0"/></ScalarVariable>\n  </ModelVariables>')
-    with pytest.raises(FmuError, match=r"variables 'u' \(input\) and 'v' \(input\) share the Real value reference 1 and "
-                                       r"can both be set with fmi2SetReal"):
+    with pytest.raises(FmuError, match=r"variables 'u' \(input\) and 'v' \(input\) share the Real value reference 1 "
+                                       r"and can both be set with fmi2SetReal"):
         FmuBlock(_with(fmu, tmp_path / "inputs.fmu", two_inputs), validate=False)
     x_on_u = _md(fmu).replace('name="x" valueReference="2"', 'name="x" valueReference="1"')  # x has a start value
     with pytest.raises(FmuError, match=r"variables 'u' \(input\) and 'x' \(output\) share the Real value reference 1 "

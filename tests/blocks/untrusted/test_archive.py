@@ -52,9 +52,29 @@ def test_a_name_that_leaves_the_folder_or_says_two_things_is_refused(tmp_path, n
 
 
 @pytest.mark.parametrize("first, second", [("a.txt", "a.txt"), ("a.txt", "A.TXT"), ("a.txt", "./a.txt"),
-                                           ("d/a.txt", "d//a.txt"), ("d/", "d/")])
-def test_an_entry_twice_is_refused_naming_it(tmp_path, first, second):
-    _refused(tmp_path, [stored(first, b"1"), stored(second, b"2")], rf"entry {second!r} appears")
+                                           ("d/a.txt", "d//a.txt"), ("d/", "d"), ("d", "d/")])
+def test_an_entry_twice_holding_other_bytes_is_refused_naming_it(tmp_path, first, second):
+    _refused(tmp_path, [stored(first, b"1"), stored(second, b"2")], rf"entry {second!r} appears .*two things")
+
+
+def test_an_entry_twice_with_the_same_bytes_says_one_thing(tmp_path):
+    """The Reference FMUs' CMake writes their extra/ tree twice: the copies are the same bytes."""
+    out = _unpack(tmp_path, [stored("extra/", b""), deflated("extra/a.csv", b"t,x\n0,1\n" * 50), stored("extra/", b""),
+                             deflated("extra/a.csv", b"t,x\n0,1\n" * 50), stored("B.txt", b"same"),
+                             stored("b.txt", b"same")])
+    assert (out / "extra" / "a.csv").read_bytes() == b"t,x\n0,1\n" * 50
+    assert (out / "B.txt").read_bytes() == (out / "b.txt").read_bytes() == b"same"  # both names, one content
+
+
+def test_a_copy_that_only_claims_the_same_bytes_is_refused(tmp_path):
+    one = stored("a.bin", b"abcd")
+    forged = replace(stored("a.bin", b"abce"), crc=one.crc)  # same size and CRC in the header, other bytes
+    (tmp_path / "1").mkdir()
+    (tmp_path / "2").mkdir()
+    _refused(tmp_path / "1", [one, forged],
+             r"entry 'a.bin' (cannot be unpacked \(Bad CRC|appears again, holding other)")
+    _refused(tmp_path / "2", [one, replace(forged, name="A.BIN")],
+             r"entry 'A.BIN' (cannot be unpacked|appears as 'a.bin')")
 
 
 def test_an_entry_that_is_a_file_and_a_folder_is_refused(tmp_path):
