@@ -85,12 +85,13 @@ def test_a_truncated_binary_never_reaches_dlopen(integrators, tmp_path):
 
 
 def test_a_binary_damaged_after_the_block_was_made_is_refused_when_it_starts(integrators, tmp_path):
-    """The FMU file replaced between ``FmuBlock()`` and ``start`` (which unpacks it again): the unpacked
-    library is checked before ``dlopen``."""
+    """The FMU file is read once, at ``FmuBlock()``: replacing it afterwards changes nothing the block runs;
+    the library unpacked then is checked again before each ``dlopen``, so one damaged in the unpacked folder
+    since is refused at ``start``."""
     path = tmp_path / "Changing.fmu"
     shutil.copyfile(integrators["2.0"], path)
     run = run_python(f"""
-        import zipfile
+        import os, zipfile
         from fmus import FmuBlock, FmuError
         block = FmuBlock({str(path)!r}, interface="cs", step_size=0.1)
         entry = [n for n in zipfile.ZipFile({str(path)!r}).namelist() if n.endswith(".so")][0]
@@ -98,13 +99,18 @@ def test_a_binary_damaged_after_the_block_was_made_is_refused_when_it_starts(int
         with zipfile.ZipFile({str(path)!r}) as src, zipfile.ZipFile({str(tmp_path / 'x.fmu')!r}, "w") as dst:
             for info in src.infolist():
                 dst.writestr(info, data[:4096] if info.filename == entry else src.read(info.filename))
-        import os
         os.replace({str(tmp_path / 'x.fmu')!r}, {str(path)!r})
+        block.start(0.0)  # what was unpacked at FmuBlock(): the file replaced since is not read
+        block.stop()
+        print("ran")
+        library = block.folder / entry
+        library.write_bytes(library.read_bytes()[:4096])
         try:
             block.start(0.0)
         except FmuError as exc:
             print("refused:", exc)
     """)
     assert run.returncode == 0, (run.returncode, run.stderr)
-    assert run.stdout.startswith("refused: FMU 'Integrator': its binary "), run.stdout
-    assert "past the end" in run.stdout and len(run.stdout.strip().splitlines()) == 1
+    lines = run.stdout.strip().splitlines()
+    assert lines[0] == "ran" and lines[1].startswith("refused: FMU 'Integrator': its binary "), run.stdout
+    assert "past the end" in lines[1] and len(lines) == 2
