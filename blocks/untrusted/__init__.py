@@ -13,9 +13,14 @@ full disk could have damaged:
   can write is never read, nor written to;
 * what the cache holds is parsed, never evaluated: sympy expressions by :mod:`.srepr` (sympy's
   constructors from an allow-list, literal arguments), C statements by :mod:`.c_lines` (the shape the
-  printer writes, over known names), libraries by the hash in their manifest.
+  printer writes, over known names), libraries by the hash in their manifest;
+* FMU and SSP archives (:mod:`.archive`): zip files checked from their central directory, confined to
+  their folder, bounded (:mod:`.limits`), duplicate entries refused, every reference resolved inside;
+  their XML (:mod:`.xml`): bounded, UTF-8, no document type, so no entities; the temporary folders they
+  are unpacked into (:mod:`.scratch`): removed on every exit Python sees, stale ones of dead processes
+  removed; and how a culprit is quoted in a message (:mod:`.shown`).
 
-``elf`` and ``ownership`` use nothing but the standard library; ``srepr`` needs sympy.
+``srepr`` needs sympy; the others use nothing but the standard library.
 """
 
-__all__ = ["elf", "ownership", "srepr", "c_lines"]
+__all__ = ["elf", "ownership", "srepr", "c_lines", "archive", "limits", "scratch", "shown", "xml"]
