@@ -248,6 +248,11 @@ class Block:
         time event (:meth:`next_event_time`), may ask for an event after a
         completed step (``needs_completed_step``, :meth:`completed_step`), and
         :meth:`handle_event` returns its states after an event (diagrams.engine.events).
+    needs_initial_event : bool
+        Hybrid: True once started when the block's initial event waits for its
+        inputs at t0 (a model-exchange FMU with inputs): the master calls
+        :meth:`handle_event` once at t0, after the sampled blocks' hits there,
+        before t0 is logged.
     accepts_input_slopes : bool
         Co-simulation: True when :meth:`do_step` takes ``slopes`` (input derivatives).
     can_roll_back : bool
@@ -270,6 +275,7 @@ class Block:
     discrete_inputs: bool = False
     n_events: int = 0
     needs_completed_step: bool = False
+    needs_initial_event: bool = False
     accepts_input_slopes: bool = False
     can_roll_back: bool = False
     output_derivative_order: int = 0
@@ -400,7 +406,7 @@ class Block:
     @property
     def has_events(self) -> bool:
         """Once started: can this block have events (indicators, step or time events)?"""
-        return bool(self.hybrid and (self.n_events or self.needs_completed_step
+        return bool(self.hybrid and (self.n_events or self.needs_completed_step or self.needs_initial_event
                                      or self.next_event_time() is not None))
 
     def event_indicators(self, t: float, x, u: tuple) -> Sequence[float]:

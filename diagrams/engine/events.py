@@ -17,7 +17,10 @@ continuous states afterwards. Here, as the FMI standard prescribes:
   step; an event is handled where a block asks for one;
 * **discrete inputs** (which FMI lets an FMU take only in event mode) are
   sampled at the communication points; where they changed, an event there
-  takes them in.
+  takes them in;
+* **the initial event** of a block that waits for its inputs at t0
+  (``needs_initial_event``) is handled at t0 with them, after the sampled
+  blocks' hits there, before t0 is logged.
 
 The communication grid is kept: a step cut by an event is completed by the
 remaining part, so signals are still logged at ``t0 + k dt``. Events that do not
@@ -56,6 +59,7 @@ class _Hybrid:
         self.n_events = sum(blk.n_events for blk, _, _ in self.items)
         self.stepped = [j for j, (blk, _, _) in enumerate(self.items) if blk.needs_completed_step]
         self.sampling = [j for j, (blk, _, _) in enumerate(self.items) if blk.discrete_inputs]
+        self.initial = {j for j, (blk, _, _) in enumerate(self.items) if blk.needs_initial_event}
         self.fresh = True  # the run's first indicators are checked against the blocks' n_events
 
     def indicators(self, t, x):
@@ -71,11 +75,13 @@ class _Hybrid:
                          for z in blk.event_indicators(t, x[a:b], u)], dtype=float)
 
     def input_events(self, t, x):
-        """Blocks whose discrete inputs, sampled at this communication point, need an event."""
+        """Blocks whose discrete inputs, sampled at this communication point, need an event (at the run's
+        first point, also those whose initial event waits for their inputs)."""
+        which, self.initial = self.initial, set()
         if not self.sampling:
-            return set()
+            return which
         us = self.c.probe(t, x)
-        return {j for j in self.sampling if self.items[j][0].input_event(us[j])}
+        return which | {j for j in self.sampling if self.items[j][0].input_event(us[j])}
 
     def owners(self, changed):
         """Indices of the blocks owning the indicators flagged in ``changed``."""

@@ -29,7 +29,12 @@ refused with a one-line :class:`FmuError`.
   of the diagram; a *hybrid* block too: it reports time events, event
   indicators and step events, and :meth:`handle_event` runs the event iteration
   of the standard (FMI 2.0 ``fmi2NewDiscreteStates``, FMI 3.0
-  ``fmi3UpdateDiscreteStates``).
+  ``fmi3UpdateDiscreteStates``). An FMU with inputs leaves its initialization
+  in event mode (``needs_initial_event``): its initial event iteration runs
+  once the master sets its inputs at t0, after the sampled blocks' hits there
+  (a clock of the FMU that ticks at t0 then reads the wired inputs, not their
+  start values); a call at another time or state first completes it with the
+  inputs last set.
 
 An FMU that ends the simulation (``terminateSimulation``: at an event, after a
 completed integrator step, or in ``doStep``) is frozen where it ended, at the
@@ -336,6 +341,7 @@ class FmuBlock(Block):
         self.c = fmu.component
         self._fmi = fmi = self._fmi_class(fmu, self._check)
         self.t = t0
+        self.needs_initial_event = False
         self._thaw()
         self._in = self._groups(self.in_ports, True)
         self._out = self._groups(self.out_ports, False)
@@ -352,6 +358,10 @@ class FmuBlock(Block):
             self._forget_point()
             self._d_set = None
             self.next_time = None
+            if self._in:  # in event mode until the master sets the inputs at t0 (handle_event)
+                self._x0 = self._get_states()
+                self._t_set, self._x_set, self.needs_initial_event = t0, list(self._x0), True
+                return
             self._event_iteration()
             if self._t_stop != inf:  # at the start: the run cannot begin
                 raise TerminateSimulation(self._stop_message)
@@ -505,6 +515,10 @@ class FmuBlock(Block):
         """Time, continuous states and inputs of a model-exchange FMU (each set only if changed; the
         derivatives computed at the point before are then stale). Once the FMU ended the simulation,
         :meth:`_frozen_point` stands in for this method."""
+        if self.needs_initial_event and (t != self._t_set or (self.n_states and list(x) != self._x_set)):
+            self._initial_event(None)  # leaving t0 (a user's call): with the inputs last set
+            if self._t_stop != inf:
+                return self._stopped_at(t)
         if t != self._t_set:
             self.t = self._t_set = t
             self._dx_fresh = False
@@ -717,6 +731,8 @@ class FmuBlock(Block):
         self._set_point(t, x, u)
         if self._t_stop != inf:
             return list(x)
+        if self.needs_initial_event:
+            return self._initial_event(u)
         self._fmi.enter_event_mode()
         if self._in_discrete and u is not None:
             self._d_set = self._discrete_values(u)
@@ -727,6 +743,20 @@ class FmuBlock(Block):
         self._fmi.enter_continuous_time_mode()
         self._forget_point()
         return self._get_states() if changed else list(x)
+
+    def _initial_event(self, u):
+        """The initial event iteration, still in the event mode initialization left: the inputs ``u`` set
+        (all of them: event mode takes discrete ones too; None: those set already); the states after it."""
+        self.needs_initial_event = False
+        if u is not None:
+            self._d_set = self._discrete_values(u) if self._in_discrete else None
+            self._set_inputs(u)
+        self._event_iteration()
+        if self._t_stop != inf:
+            return list(self._x0)
+        self._fmi.enter_continuous_time_mode()
+        self._forget_point()
+        return self._get_states()
 
     def _event_iteration(self) -> bool:
         """New discrete states until the FMU needs no more; records the next time event. Where the FMU ends

@@ -29,18 +29,9 @@ class KnownDefect(UnsatisfiedAssumption):
         self.name = name
 
 
-def _sampled_with_inputs_at_t0(flat) -> bool:
-    """A sampled block with inputs whose first hit is at t0 = 0 (its offset 0): as a model-exchange FMU it
-    takes that hit before its inputs are set."""
-    return any(blk.sample_time is not None and blk.inputs and blk.offset == 0.0 for blk in flat.blocks.values())
-
-
-#: name -> (the plain test that shows it, the properties it concerns, predicate(diagram, flat, dt))
-DEFECTS = {
-    "a model-exchange FMU's first hit before its inputs": (
-        "test_a_sampled_block_as_a_model_exchange_fmu_takes_its_inputs_at_its_first_hit", {"ssp"},
-        lambda d, flat, dt: _sampled_with_inputs_at_t0(flat)),
-}
+#: name -> (the plain test that shows it, the properties it concerns, predicate(diagram, flat, dt)); none
+#: open now (the last, a model-exchange FMU's first hit before its inputs, fixed in fmus/importer/block.py)
+DEFECTS: dict = {}
 
 #: Off (``RANDOM_DIAGRAMS_NO_DODGE=1``, the census's ``--no-dodge``): every draw is checked.
 ACTIVE = os.environ.get("RANDOM_DIAGRAMS_NO_DODGE", "") in ("", "0")
