@@ -192,9 +192,6 @@ def test_linearize_takes_a_diagram_without_exposed_inputs():
 
 # A sampled block as a model-exchange FmuBlock takes its hit at t0 with its input's start value 0, not the wired 2.0.
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="fmus/importer/block.py runs a model-exchange FMU's initial event iteration in "
-                                       "start(), before the master sets its inputs at t0: a clock hit at t0 reads the "
-                                       "inputs' start values")
 def test_a_sampled_block_as_a_model_exchange_fmu_takes_its_inputs_at_its_first_hit(tmp_path):
     from blocks import ZeroOrderHold
     from blocks.symbolic import SymbolicSystem
@@ -241,3 +238,21 @@ def test_a_relay_before_a_fused_integrator_and_a_hold_runs_on_the_c_backend():
         return d
 
     _same_bits(simulate(diagram(), 0.1, 0.01, backend="python"), simulate(diagram(), 0.1, 0.01, backend="c"))
+
+
+# A square in an equation: Python's x**2 is libm's pow (within 0.52 ulp), gcc's pow(x, 2) the product; 1 ulp apart here.
+@needs_cc
+def test_a_square_gives_the_same_bits_on_both_backends():
+    x, a = sp.symbols("x a")
+    model = SymbolicPlant("sq", "y = a x / (x^2 + 1), x' = 0", states=[State(x)], derivatives=[sp.S.Zero],
+                          inputs=[], outputs=[Output("y", [a * x / (x**2 + 1)])],
+                          parameters=[SymbolicParameter(a, -0.484375)])
+    x0 = -0.4053628616387457
+    assert (-0.484375 * x0 / (x0 * x0 + 1)) != (-0.484375 * x0 / (x0**2 + 1))  # the point shows it on this libm
+    runs = []
+    for backend in ("python", "c"):
+        d = Diagram()
+        d.add("b", SymbolicBlock(model, x0=[x0]))
+        runs.append(simulate(d, 0.01, 0.01, backend=backend))
+    _same_bits(*runs)
+    assert runs[0]["b.y"][0, 0] == -0.484375 * x0 / (x0 * x0 + 1)
