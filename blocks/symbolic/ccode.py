@@ -28,8 +28,11 @@ _NOTES_END = "end of template notes */\n"
 
 
 class _Printer(C99CodePrinter):
-    """C99 with ``sign`` as a comparison (sympy's default is not valid for every argument) and
-    rationals printed as double divisions."""
+    """C99 with ``sign`` as a comparison (sympy's default is not valid for every argument),
+    rationals printed as double divisions and a square as a product (:func:`square`)."""
+
+    def _print_Pow(self, expr):
+        return square(self, expr) or super()._print_Pow(expr)
 
     def _print_sign(self, expr):
         a = self._print(expr.args[0])
@@ -37,6 +40,17 @@ class _Printer(C99CodePrinter):
 
     def _print_pcg64_uniform(self, expr):
         return f"pcg64_uniform({self._print(expr.args[0])}, {self._print(expr.args[1])})"
+
+
+def square(printer, expr) -> str | None:
+    """``b**2`` as ``(b*b)``, for the C and the Python printers alike (else None): the product is
+    correctly rounded, libm's ``pow(b, 2)`` is not always (glibc's is within 0.52 ulp), and gcc turns
+    ``pow(b, 2)`` into the product at -O1 while Python's ``b**2`` calls ``pow``: the same equations were
+    1 ulp apart on the two backends (``x0/(x0**2 + 1)`` at x0 = -0.4053628616387457)."""
+    if expr.exp != 2:
+        return None
+    b = printer.parenthesize(expr.base, 50, strict=True)  # 50: sympy's precedence of Mul (a product in parentheses too)
+    return f"({b}*{b})"
 
 
 _PRINTER = _Printer()

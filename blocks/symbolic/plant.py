@@ -43,6 +43,7 @@ import numpy as np
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
 from sympy.printing.pycode import PythonCodePrinter
+from .ccode import square
 
 __all__ = [
     "State",
@@ -90,7 +91,10 @@ class _ExactFloats:
 
 
 class _MathPrinter(_ExactFloats, PythonCodePrinter):
-    pass
+    """Python floats; a square as the C printer writes it (:func:`.ccode.square`)."""
+
+    def _print_Pow(self, expr, rational=False):
+        return square(self, expr) or super()._print_Pow(expr, rational)
 
 
 class _NumPyFloatPrinter(_ExactFloats, NumPyPrinter):

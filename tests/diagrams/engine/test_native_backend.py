@@ -96,11 +96,11 @@ def test_a_non_finite_state_is_named_with_the_result_kept():
         with pytest.raises(SimulationError) as info:
             simulate(d, 2.0, 1e-2, backend=be)
         errors[be] = info.value
-    # Python's float arithmetic raises OverflowError where C gives inf: both name the block and keep
-    # the result before it; C names the signal and the port as well
-    assert str(errors["python"]).startswith("block 'b' (SymbolicBlock) raised OverflowError")
-    assert str(errors["c"]) == ("non-finite value in signal 'b.y' at t = 1.03 s (block 'b', port 'y'); "
-                                "result kept up to t = 1.02 s")
+    # x^2 is the product x*x on both backends (Python's x**2, libm's pow, raised OverflowError where C
+    # gave inf): both name the signal and the port and keep the result before it
+    for be in ("python", "c"):
+        assert str(errors[be]) == ("non-finite value in signal 'b.y' at t = 1.03 s (block 'b', port 'y'); "
+                                   "result kept up to t = 1.02 s")
     r_py, r_c = errors["python"].result, errors["c"].result
     n = len(r_py.time)
     assert np.array_equal(r_py["b.y"], r_c["b.y"][:n]) and r_c.time[-1] == pytest.approx(1.02)
