@@ -174,12 +174,13 @@ def _locate(z_of, z_a, z_b, t_a, t_b):
     return hi, (z_b if hi == t_b else z_of(hi))
 
 
-def _rk(stage, t, h, x, k1, rk4):
+def _rk(stage, t, h, x, k1, rk4, tb=None):
+    """One RK4 (or Euler) step of length ``h`` from ``(t, x)``, its last stage at ``tb`` (``t + h``)."""
     if not rk4:
         return x + h * k1
     k2 = np.asarray(stage(t + 0.5 * h, x + 0.5 * h * k1), dtype=float)
     k3 = np.asarray(stage(t + 0.5 * h, x + 0.5 * h * k2), dtype=float)
-    k4 = np.asarray(stage(t + h, x + h * k3), dtype=float)
+    k4 = np.asarray(stage(t + h if tb is None else tb, x + h * k3), dtype=float)
     return x + (h / 6.0) * (k1 + 2.0 * (k2 + k3) + k4)
 
 
@@ -217,7 +218,10 @@ def fixed_step_hybrid(run: RunSpec):
         while ta < t_next - _tol(t_next):
             te = hy.next_time(ta + _tol(ta))
             end = t_next if te is None or te >= t_next - _tol(t_next) else te
-            xb = _rk(stage, ta, end - ta, xa, k1, rk4)
+            if ta == t and end == t_next:  # a whole step: the step and the times of the loop without events
+                xb = _rk(stage, ta, dt if k < run.n else run.h_last, xa, k1, rk4, t_next)
+            else:
+                xb = _rk(stage, ta, end - ta, xa, k1, rk4)
             z_b = hy.indicators(end, xb)
             if np.any((z_b > 0) != (z_a > 0)):  # a state event inside the step: locate it, cut there
                 def z_of(tm, ta=ta, xa=xa, k1=k1):
