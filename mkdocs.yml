@@ -33,6 +33,7 @@ nav:
       - Chapter 3: thesis/chapter-3.md
       - Chapter 4: thesis/chapter-4.md
       - How the readings were chosen: thesis/readings.md
+  - How it is checked: verification.md
   - Benchmarks: benchmarks.md
   - Security: security.md
   - Design notes: design.md
