@@ -49,7 +49,6 @@ def numpy_loop(n, T, dt=1e-3, seed=0):
     import scipy.sparse as sp
     from scipy.sparse.linalg import splu
 
-    from blocks.thesis.ch3 import laws as cl
 
     from blocks.robots import dynamics as dyn
     from blocks.operators.fractional import fractional_operator

@@ -15,7 +15,7 @@ import time
 
 import numpy as np
 
-__all__ = ["unicycle_rows", "run"]
+__all__ = ["unicycle_rows"]
 
 Q0 = (0.5, -0.5, 0.0)
 

@@ -275,7 +275,6 @@ class _Loader:
 
     # -- components --------------------------------------------------------------------------
     def component(self, el, path: tuple, inherited: dict, connections):
-        from fmus import FmuBlock
 
         name = el.get("name")
         where = f"component {'/'.join(path)!r}"

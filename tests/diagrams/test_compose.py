@@ -9,7 +9,7 @@ from blocks import Constant, Gain, Sum
 from blocks.library.function import Function
 from blocks.robots import TrackingLaw, Unicycle
 from blocks.robots.trajectories import Circle
-from blocks.symbolic import Input, Output, State, SymbolicBlock, SymbolicParameter, SymbolicPlant
+from blocks.symbolic import Input, Output, State, SymbolicBlock, SymbolicPlant
 from diagrams import Diagram, DiagramError, simulate
 from diagrams.scenarios.registry import get
 from diagrams.scenarios.thesis import exportables

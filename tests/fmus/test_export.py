@@ -26,7 +26,7 @@ from fmpy.validation import validate_fmu
 from scipy.integrate import solve_ivp
 
 from blocks.robots.models import differential_drive, dynamic_robot, unicycle
-from blocks.symbolic import Input, Output, SymbolicParameter, State, SymbolicPlant
+from blocks.symbolic import State, SymbolicPlant
 from fmus.export import FMUBuildError, build, export_fmu, fmu_files, identity
 
 REPO = Path(__file__).resolve().parents[2]

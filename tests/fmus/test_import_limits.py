@@ -12,7 +12,7 @@ import zipfile
 import pytest
 
 from fmus import FmuBlock, FmuError
-from tests.hostile_archives import entries_of, integrator_fmu, replace, stored, tree, write_zip, zeros
+from tests.hostile_archives import entries_of, integrator_fmu, stored, tree, write_zip, zeros
 
 
 @pytest.fixture

@@ -9,7 +9,6 @@ this package, each registering one scenario (listed in :mod:`diagrams.scenarios.
 from __future__ import annotations
 
 import control
-import numpy as np
 
 from blocks import StateSpace, Step, Sum, TransferFunction
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from blocks import (Block, BlockError, Clock, Constant, Delay, Demux, FromArray, Gain, Integrator,
-                    Mux, ParameterError, Port, Product, Saturation, Sine, StateSpace, Step, Sum,
+                    Mux, Port, Product, Saturation, Sine, StateSpace, Step, Sum,
                     TransferFunction, ZeroOrderHold)
 from blocks.robots.tracking import TrackingLaw
 from blocks.robots.unicycle import Unicycle

@@ -64,7 +64,7 @@ def test_figure_eight_is_the_closed_form_of_4_26(t, a, b, period):
 def test_dU_is_the_time_derivative_of_U_and_w_of_theta(block):
     h = 1e-5
     for t in np.linspace(0.3, 40.0, 25):
-        (q0, U0, dU), (qm, Um, _), (qp, Up, _) = outputs(block, t), outputs(block, t - h), outputs(block, t + h)
+        (_, U0, dU), (qm, Um, _), (qp, Up, _) = outputs(block, t), outputs(block, t - h), outputs(block, t + h)
         np.testing.assert_allclose(dU, (Up - Um) / (2 * h), rtol=1e-6, atol=1e-8)
         dth = math.remainder(qp[2] - qm[2], 2 * math.pi) / (2 * h)
         assert dth == pytest.approx(U0[1], rel=1e-6, abs=1e-8)

@@ -1,7 +1,6 @@
 """SymbolicSystem (blocks/symbolic/system.py): made from a model or a block, checked when built; the
 chain-rule Jacobian of large expressions equals the direct one."""
 
-import math
 
 import numpy as np
 import pytest

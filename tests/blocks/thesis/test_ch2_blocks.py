@@ -9,8 +9,8 @@ from blocks import UniformNoise
 from blocks.thesis.ch2.disturbances import ParametricUncertainty, SinusoidalTorque
 from blocks.thesis.ch2.formation import FormationError, lyapunov_v1
 from blocks.symbolic import PlantBlock
-from blocks.robots.models import differential_drive, unicycle
-from blocks.thesis.ch2.sliding import IntegralSlidingTorque, nominal_H, torque_law
+from blocks.robots.models import differential_drive
+from blocks.thesis.ch2.sliding import nominal_H, torque_law
 from blocks import Constant
 from blocks.robots.trajectories import Circle
 from blocks.units import ACCELERATION

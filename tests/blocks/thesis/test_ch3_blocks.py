@@ -5,7 +5,7 @@ import pytest
 
 from blocks.core import BlockError
 from blocks import UniformNoise
-from blocks.thesis.ch3 import DoubleIntegrators, DynamicRobots, FormationController, InputTransformation, Leader
+from blocks.thesis.ch3 import DynamicRobots, FormationController, InputTransformation, Leader
 from blocks.thesis.ch3.topology import CommunicationGraph, LEADER, figure_3_1, random_spanning_tree, ring
 from diagrams import simulate
 from diagrams.scenarios.thesis.ch3 import formation_diagram, hexagon_offsets
@@ -41,7 +41,6 @@ def test_transformation_block_alone_inverts_the_model():
     tau = np.asarray(tf.compute_outputs(0, None, (u, body))[0])
     dx = np.asarray(rob.derivatives(0, x, (tau, np.zeros(3 * N))))
     # head acceleration from (3.6): d/dt (H U) = H dU/dt + sigma
-    from blocks.thesis.ch3 import laws as cl
     from blocks.robots import dynamics as dyn
     th, nu, w = body[:N], body[N:2 * N], body[2 * N:]
     acc = dyn.acceleration_from_torques(tau.reshape(N, 2), th, nu, w, dyn.RobotParameters())
@@ -94,7 +93,6 @@ def test_dsmc_inputs_satisfy_the_local_equations():
     u, e = c.compute_outputs(0, None, (z, v, np.zeros(2), np.zeros(2), un))[:2]
     u = u.reshape(30, 2)
     from blocks.thesis.ch3 import laws as cl
-    from blocks.robots import dynamics as dyn
     ed = c.errors(z.reshape(30, 2), v.reshape(30, 2), np.zeros(2), np.zeros(2))[1]
     r = cl.dsmc_command(e.reshape(30, 2), ed)
     for i in range(30):

@@ -5,14 +5,12 @@ import math
 import numpy as np
 import pytest
 
-from blocks import Sum
 from blocks.core import BlockError
 from blocks.thesis.ch4 import DPSMFormation, DSMFormation, KinematicDisturbance
 from blocks.thesis.ch4.dpsm import DiscretePredictiveSlidingMode
 from blocks.thesis.ch4.dsm import DiscreteSlidingMode
 from blocks.thesis.ch4.error_model import formation_error
 from blocks.thesis.ch4.parameters import DEFAULT_TS, THESIS_GAINS as G
-from blocks.robots.unicycle import Unicycle
 from blocks.robots.trajectories import Circle, FigureEight
 from diagrams import simulate
 from diagrams.scenarios.thesis.ch4 import formation_diagram

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
-from blocks import Block, Clock, Constant, Delay, FromArray, Gain, Integrator, Port, StateSpace, Sum, ZeroOrderHold
+from blocks import Block, Clock, Constant, FromArray, Gain, Integrator, Port, StateSpace, Sum, ZeroOrderHold
 from diagrams import Diagram, SimulationError, simulate
 
 DT = 1e-3

@@ -2,7 +2,6 @@
 the same results as the written-out copies and as the Python backend, a C text that does not
 grow with the number of copies."""
 
-import math
 
 import numpy as np
 import pytest

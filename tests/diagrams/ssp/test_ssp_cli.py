@@ -5,7 +5,6 @@ import csv
 
 import numpy as np
 
-from blocks.symbolic import PlantBlock
 from diagrams import Diagram, simulate
 from diagrams.__main__ import main
 from diagrams.ssp import export_ssp
