@@ -18,6 +18,7 @@ from pathlib import Path
 import pytest
 
 from fmus.export import export_fmu, fmu_files
+from tests.hostile_archives import fmu, tmp  # noqa: F401 - fixtures: a small ME FMU, a private temporary folder
 
 _STAMP = dt.datetime(2000, 1, 1, tzinfo=dt.timezone.utc)
 _OPTIONS = ("fmi_version", "interfaces", "start_time", "stop_time", "step_size", "tolerance", "internal_step")

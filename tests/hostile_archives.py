@@ -10,11 +10,14 @@ entries that overlap) and zip bombs that cost nothing to make (one deflate block
 from __future__ import annotations
 
 import stat
+import tempfile
 import struct
 import zipfile
 import zlib
 from dataclasses import dataclass, replace
 from pathlib import Path
+
+import pytest
 
 __all__ = ["Raw", "write_zip", "stored", "deflated", "zeros", "entries_of", "integrator_fmu", "replace", "symlink",
            "ssd", "ssv", "tree"]
@@ -177,3 +180,19 @@ def tree(root) -> set[str]:
     """Every path under ``root`` (relative), folders and files, to compare before and after."""
     root = Path(root)
     return {str(p.relative_to(root)) for p in root.rglob("*")}
+
+
+@pytest.fixture
+def fmu(tmp_path_factory):
+    """A small FMI 2.0 model-exchange FMU (:func:`integrator_fmu`), built once per session."""
+    return integrator_fmu(tmp_path_factory)
+
+
+@pytest.fixture
+def tmp(tmp_path, monkeypatch):
+    """A temporary folder of the test's own, where archives are unpacked: tmp_path/tmp."""
+    folder = tmp_path / "tmp"
+    folder.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(folder))
+    return folder
+

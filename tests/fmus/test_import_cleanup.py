@@ -10,7 +10,6 @@ import os
 import signal
 import subprocess
 import sys
-import tempfile
 import textwrap
 import zipfile
 from pathlib import Path
@@ -20,22 +19,9 @@ import pytest
 from blocks import BlockError
 from blocks.untrusted.scratch import PREFIX
 from fmus import FmuBlock, FmuError
-from tests.hostile_archives import integrator_fmu, tree
+from tests.hostile_archives import tree
 
 ROOT = Path(__file__).resolve().parents[2]
-
-
-@pytest.fixture
-def fmu(tmp_path_factory):
-    return integrator_fmu(tmp_path_factory)
-
-
-@pytest.fixture
-def tmp(tmp_path, monkeypatch):
-    folder = tmp_path / "tmp"
-    folder.mkdir()
-    monkeypatch.setattr(tempfile, "tempdir", str(folder))
-    return folder
 
 
 def test_the_folder_goes_with_close_and_with_the_block(fmu, tmp):

@@ -3,27 +3,13 @@ names with '..', absolute names, links are refused naming the entry, nothing is 
 modelDescription.xml with a document type (an external entity, entity expansion) is refused before FMPy
 parses it, without quoting what the entity would read."""
 
-import tempfile
 import time
 import zipfile
 
 import pytest
 
 from fmus import FmuBlock, FmuError
-from tests.hostile_archives import entries_of, integrator_fmu, stored, symlink, tree, write_zip
-
-
-@pytest.fixture
-def fmu(tmp_path_factory):
-    return integrator_fmu(tmp_path_factory)
-
-
-@pytest.fixture
-def tmp(tmp_path, monkeypatch):
-    folder = tmp_path / "tmp"
-    folder.mkdir()
-    monkeypatch.setattr(tempfile, "tempdir", str(folder))
-    return folder
+from tests.hostile_archives import entries_of, stored, symlink, tree, write_zip
 
 
 @pytest.mark.parametrize("name", ["../../evil.so", "/tmp/evil.so", "binaries/../../evil.so", "binaries\\..\\..\\e"])

@@ -5,27 +5,13 @@ Reproduced first: a 2 MB FMU expanding to 2 GiB passed ``FmuBlock()`` and was un
 took 70 s to validate (10^6: hours); every start unpacked the whole FMU again.
 """
 
-import tempfile
 import time
 import zipfile
 
 import pytest
 
 from fmus import FmuBlock, FmuError
-from tests.hostile_archives import entries_of, integrator_fmu, stored, tree, write_zip, zeros
-
-
-@pytest.fixture
-def fmu(tmp_path_factory):
-    return integrator_fmu(tmp_path_factory)
-
-
-@pytest.fixture
-def tmp(tmp_path, monkeypatch):
-    folder = tmp_path / "tmp"
-    folder.mkdir()
-    monkeypatch.setattr(tempfile, "tempdir", str(folder))
-    return folder
+from tests.hostile_archives import entries_of, stored, tree, write_zip, zeros
 
 
 def _md(fmu) -> str:

@@ -7,7 +7,6 @@ set cannot be aliases, and aliases must behave as if they were not. FMI 3.0: val
 (an alias is an <Alias> element). Reproduced first: every FMU below loaded.
 """
 
-import tempfile
 import zipfile
 
 import pytest
@@ -17,21 +16,8 @@ from tests.hostile_archives import entries_of, integrator_fmu, stored, tree, wri
 
 
 @pytest.fixture
-def fmu(tmp_path_factory):
-    return integrator_fmu(tmp_path_factory)
-
-
-@pytest.fixture
 def fmu3(tmp_path_factory):
     return integrator_fmu(tmp_path_factory, "3.0")
-
-
-@pytest.fixture
-def tmp(tmp_path, monkeypatch):
-    folder = tmp_path / "tmp"
-    folder.mkdir()
-    monkeypatch.setattr(tempfile, "tempdir", str(folder))
-    return folder
 
 
 def _md(fmu) -> str:

@@ -8,7 +8,6 @@ Reproduced first: ``source="/abs/x.fmu"`` and ``"../../x.fmu"`` loaded and ran t
 ``source`` outside set the parameter from the file, and the messages told whether a path existed.
 """
 
-import tempfile
 import time
 import zipfile
 
@@ -16,21 +15,7 @@ import pytest
 
 from diagrams import simulate
 from diagrams.ssp import SspError, load_ssp
-from tests.hostile_archives import deflated, integrator_fmu, ssd, ssv, stored, symlink, tree, write_zip
-
-
-@pytest.fixture
-def fmu(tmp_path_factory):
-    return integrator_fmu(tmp_path_factory)
-
-
-@pytest.fixture
-def tmp(tmp_path, monkeypatch):
-    """A temporary folder of the test's own (the SSP is unpacked there): tmp_path/tmp."""
-    folder = tmp_path / "tmp"
-    folder.mkdir()
-    monkeypatch.setattr(tempfile, "tempdir", str(folder))
-    return folder
+from tests.hostile_archives import deflated, ssd, ssv, stored, symlink, tree, write_zip
 
 
 def _ssp(path, fmu, *, source="resources/integrator.fmu", binding=None, mapping=None, extra=()):

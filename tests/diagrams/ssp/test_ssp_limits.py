@@ -6,7 +6,6 @@ named by many components was unpacked as many times, without a bound; the "no st
 unpacked folder in the temporary folder.
 """
 
-import tempfile
 import time
 import zipfile
 
@@ -15,20 +14,7 @@ import pytest
 from diagrams.errors import RunRequestError
 from diagrams.ssp import SspError, load_ssp
 from tests.fmus import fmu_zoo
-from tests.hostile_archives import integrator_fmu, ssd, stored, tree, write_zip, zeros
-
-
-@pytest.fixture
-def fmu(tmp_path_factory):
-    return integrator_fmu(tmp_path_factory)
-
-
-@pytest.fixture
-def tmp(tmp_path, monkeypatch):
-    folder = tmp_path / "tmp"
-    folder.mkdir()
-    monkeypatch.setattr(tempfile, "tempdir", str(folder))
-    return folder
+from tests.hostile_archives import ssd, stored, tree, write_zip, zeros
 
 
 def _ssp(path, fmu, ssd_bytes, extra=()):
