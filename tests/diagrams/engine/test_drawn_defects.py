@@ -256,3 +256,19 @@ def test_a_square_gives_the_same_bits_on_both_backends():
         runs.append(simulate(d, 0.01, 0.01, backend=backend))
     _same_bits(*runs)
     assert runs[0]["b.y"][0, 0] == -0.484375 * x0 / (x0 * x0 + 1)
+
+
+# Not a defect of the master: a relay fed by its own output, switched on by its off value and off by its on value,
+# has no consistent value; every solver and backend ends at t0 naming it (the properties now reject such a draw).
+@pytest.mark.parametrize("solver, backend", [("rk4", "python"), ("LSODA", "python"),
+                                             pytest.param("euler", "c", marks=needs_cc)])
+def test_a_relay_without_a_consistent_value_ends_the_run_naming_it(solver, backend):
+    from blocks import Relay
+    from diagrams import SimulationError
+
+    d = Diagram()
+    d.add("r", Relay(-0.019, -0.355, -0.897, 0.472))
+    d.connect("r.y", "r.u")
+    with pytest.raises(SimulationError, match=r"^events do not settle: more than 1000 events in the master step from "
+                                              r"t = 0 s .* of Relay 'r' \(chattering"):
+        simulate(d, 0.1, 0.01, solver=solver, backend=backend)

@@ -1,8 +1,9 @@
 """Running a drawn diagram, and the comparisons the random-diagram properties make.
 
 A run of a drawn diagram either ends, or stops at a non-finite value because the drawn dynamics grow
-without bound (a legal diagram can: an integrator in a positive feedback, a product of states): such a
-stop is an :class:`Outcome` with its message and the result up to it. Any other error is the master's
+without bound (a legal diagram can: an integrator in a positive feedback, a product of states), or stops
+where its events never settle (a relay in a loop that has no consistent value): such a stop is an
+:class:`Outcome` with its message and the result up to it. Any other error is the master's
 (or a block's) and propagates: the property fails with it.
 """
 
@@ -30,9 +31,12 @@ class Outcome:
     stop: str | None = None
 
 
-def _non_finite(exc: SimulationError) -> bool:
+def _no_solution(exc: SimulationError) -> bool:
+    """A stop of the dynamics, not of the master: a non-finite value, or events that never settle (a relay
+    fed by its own output with no consistent value: ``Relay(-0.019, -0.355, -0.897, 0.472)`` switched on
+    by its off value and off by its on value, a run of 1000 events at t0 on every solver and backend)."""
     text = str(exc)
-    return text.startswith("non-finite") and exc.result is not None
+    return text.startswith(("non-finite", "events do not settle")) and exc.result is not None
 
 
 def run(spec, t_end: float, dt: float, **options) -> Outcome:
@@ -43,7 +47,7 @@ def run(spec, t_end: float, dt: float, **options) -> Outcome:
         try:
             return Outcome(simulate(diagram, t_end, dt, **options), diagram)
         except SimulationError as exc:
-            if _non_finite(exc):
+            if _no_solution(exc):
                 return Outcome(exc.result, diagram, str(exc))
             raise
 
@@ -61,8 +65,8 @@ def assert_same_bits(a: Result, b: Result, what: str = "") -> None:
 
 
 def settle(*outcomes: Outcome) -> list[Result]:
-    """The results, once every outcome ran to its end; a draw whose dynamics diverged is rejected (it
-    shows nothing of the master), once the properties compared what they could."""
+    """The results, once every outcome ran to its end; a draw whose dynamics diverged or chatter without
+    end is rejected (it shows nothing of the master), once the properties compared what they could."""
     if any(o.stop for o in outcomes):
         reject()
     return [o.result for o in outcomes]
