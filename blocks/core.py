@@ -402,6 +402,12 @@ class Block:
         raise NotImplementedError(f"{type(self).__name__} gives no output derivatives "
                                   "(output_derivative_order is 0)")
 
+    def time_breaks(self, t0: float, t1: float) -> Sequence[float]:
+        """The times in ``(t0, t1)`` where the outputs jump with time alone (a step's time, a pulse's edges):
+        an adaptive solver ends a piece of integration at each, so that it never steps over one (its dense
+        output across a jump is off by a fraction of the jump). None by default."""
+        return ()
+
     # -- events (hybrid blocks) ----------------------------------------------
     @property
     def has_events(self) -> bool:

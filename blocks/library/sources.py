@@ -43,6 +43,10 @@ class Step(Block):
     def compute_outputs(self, t, x, u):
         return (self.after if t >= self.t_step else self.before,)
 
+    def time_breaks(self, t0, t1):
+        """``t_step``, where it lies in ``(t0, t1)`` and the step jumps."""
+        return [self.t_step] if t0 < self.t_step < t1 and self.before != self.after else []
+
     def as_symbolic(self):
         from ..symbolic.sources import step
 
@@ -199,6 +203,22 @@ class Pulse(Block):
 
     def compute_outputs(self, t, x, u):
         return ([self.law(t)],)
+
+    def time_breaks(self, t0, t1):
+        """The rising edges ``delay + k period`` and the falling ones a ``duty`` of a period later, in
+        ``(t0, t1)`` (none where the pulse never jumps: no amplitude, a duty of 0, or of 1 after the first)."""
+        if self.amplitude == 0 or self.duty == 0:
+            return []
+        if self.duty == 1:
+            return [self.delay] if t0 < self.delay < t1 else []
+        k = max(0, math.floor((t0 - self.delay) / self.period))
+        out = []
+        while True:
+            rise = self.delay + k * self.period
+            if rise >= t1:
+                return out
+            out += [e for e in (rise, rise + self.duty * self.period) if t0 < e < t1]
+            k += 1
 
     def as_symbolic(self):
         from ..symbolic.sources import pulse

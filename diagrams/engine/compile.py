@@ -140,6 +140,8 @@ class Compiled:
                               _steps(blk.offset, self.dt, f"offset of block {b!r}"))
         self.cosim_blocks = [b for b in self.sampled if self.blocks[b].cosim]
         self.hybrid = [b for b, blk in self.blocks.items() if blk.hybrid]
+        #: blocks whose outputs jump with time alone (Block.time_breaks): where SciPy's solvers stop
+        self.breaking = [blk for blk in self.blocks.values() if type(blk).time_breaks is not Block.time_breaks]
         self._result_signals: dict = {}  # keep -> result_signals(keep)
         self.H = [None] * len(self.blocks)  # held outputs of the sampled blocks, by block index
         self.XD = [None] * len(self.blocks)  # discrete states, by block index

@@ -269,6 +269,7 @@ def scipy_hybrid(run: RunSpec):
         while t < tb - _tol(tb):
             te = hy.next_time(t + _tol(t))
             bound = tb if te is None or te >= tb - _tol(tb) else te
+            bound = min([bound, *run.breaks(t, bound)[:1]])  # a source's jump: the solver stops there too
             if not c.n_states:
                 t_new, x_new, dense = bound, x, (lambda tt, x=x: x)
                 solver = None

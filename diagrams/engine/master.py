@@ -282,19 +282,21 @@ def _scipy(run: RunSpec):
         if ka % every == 0:
             run.log(ta, sig)
         logs = [k for k in range(ka + 1, kb + 1) if run.logged(k)]
+        pieces, xb = [], x  # (end, dense output): one per piece between the sources' jumps (time_breaks)
         if c.n_states:
-            sol = solve_ivp(lambda t, y: c.stage(t, y), (ta, tb), x, method=method, rtol=run.rtol,
-                            atol=run.atol, dense_output=True, **({"jac": jac} if jac is not None else {}))
-            if not sol.success:
-                raise SimulationError(f"solver {method} failed between t = {ta:g} and {tb:g} s: {sol.message}")
-            xb = sol.y[:, -1]
-        else:
-            sol, xb = None, x
+            cuts = run.breaks(ta, tb)
+            for a, b in zip([ta, *cuts], [*cuts, tb]):
+                sol = solve_ivp(lambda t, y: c.stage(t, y), (a, b), xb, method=method, rtol=run.rtol,
+                                atol=run.atol, dense_output=True, **({"jac": jac} if jac is not None else {}))
+                if not sol.success:
+                    raise SimulationError(f"solver {method} failed between t = {a:g} and {b:g} s: {sol.message}")
+                pieces.append((b, sol.sol))
+                xb = sol.y[:, -1]
         for k in logs:
             if k == kb and kb != run.k_end:
                 continue  # logged by the next segment's major pass
             tk = run.time(k)
-            xk = sol.sol(tk) if sol is not None else x
+            xk = next(dense for end, dense in pieces if tk <= end)(tk) if pieces else x
             kk = (END if run.h_last else n) if k == run.k_end else -1
             run.log(tk, c.major(tk, kk, xk if c.array_mode else list(xk), False)[0])
         if not np.all(np.isfinite(xb)):

@@ -58,6 +58,15 @@ class RunSpec:
         return sorted({0, self.n, self.k_end} | {k for p, o in self.compiled.timing.values()
                                                  for k in range(o, self.n, p)})
 
+    def breaks(self, ta: float, tb: float) -> list[float]:
+        """The times strictly inside ``(ta, tb)`` where a block's outputs jump with time alone
+        (``Block.time_breaks``), sorted: an adaptive solver's integration ends at each."""
+        if not self.compiled.breaking:
+            return []
+        tol = 1e-12 * max(1.0, abs(tb))
+        return sorted({float(t) for blk in self.compiled.breaking for t in blk.time_breaks(ta, tb)
+                       if ta + tol < t < tb - tol})
+
     def log(self, t: float, row) -> None:
         self.rows.append(row)
         self.times.append(t)
