@@ -144,7 +144,11 @@ class Options:
     max_blocks, min_blocks: how many blocks are drawn in the top diagram (a subsystem: 1 to half the
         most; Constants added for sizes and divisors come on top);
     time_events: Toggle (time events); records: TransportDelay, whose memory is the inputs at the
-        solver's accepted steps (so its output depends on the steps a solver takes).
+        solver's accepted steps (so its output depends on the steps a solver takes);
+    grid_jumps: a Step's time and a Pulse's edges on the base grid (so on every master step's grid): a
+        fixed step over a jump off its grid makes an error that depends on where in the step the jump
+        falls, not on the step alone, which the change from dt/4 to dt/8 does not bound (RK4 at dt/8 was
+        off by 2.7e-4 where RK45 at rtol 1e-8 was right).
     """
 
     equations_only: bool = False
@@ -163,6 +167,7 @@ class Options:
     min_blocks: int = 1
     time_events: bool = True
     records: bool = True
+    grid_jumps: bool = False
 
 
 @dataclass
@@ -227,7 +232,8 @@ def _constant(draw, ctx):
 
 def _step(draw, ctx):
     s = draw(_SIZES)
-    t = draw(st.one_of(st.integers(1, 60).map(lambda k: round(k * BASE, 12)), _num(0.0, 0.6)))
+    on_grid = st.integers(1, 60).map(lambda k: round(k * BASE, 12))
+    t = draw(on_grid if ctx.options.grid_jumps else st.one_of(on_grid, _num(0.0, 0.6)))
     return f"Step({t}, {_vec(draw, s, -1, 1)}, {_vec(draw, s, -1, 1)}, size={s})"
 
 
@@ -240,6 +246,10 @@ def _ramp(draw, ctx):
 
 
 def _pulse(draw, ctx):
+    if ctx.options.grid_jumps:  # period, delay and width whole multiples of BASE
+        j = draw(st.integers(5, 50))
+        return (f"Pulse({draw(_num(-1, 1))}, {round(j * BASE, 12)}, {draw(st.integers(1, j - 1))} / {j}, "
+                f"{round(draw(st.integers(0, 30)) * BASE, 12)})")
     return f"Pulse({draw(_num(-1, 1))}, {draw(_num(0.05, 0.5))}, {draw(_num(0.1, 0.9))}, {draw(_num(0, 0.3))})"
 
 

@@ -14,7 +14,8 @@ falls at times a tolerance apart; a log point between the two sees the value bef
 the other. Points within half a step of any event of either run are left out of the comparison (the states
 agree again once both are past it). Drawn without the blocks for which the comparison is not fair: static
 maps that jump with their input (a Sign, a Switch, a quantizer in a feedback chatter at the solver's steps)
-and TransportDelay (its memory is the inputs at the solver's own steps).
+and TransportDelay (its memory is the inputs at the solver's own steps); sources jump on the base grid only
+(``grid_jumps``: RK4's error at a jump inside its step is not bounded by its change from dt/4 to dt/8).
 """
 
 import numpy as np
@@ -25,7 +26,7 @@ from tests.diagrams.random.running import event_times, run, settle
 from tests.diagrams.random.strategies import diagrams, runs, with_options
 
 GROWTH = 1000.0  # the solver's global error, in units of its tolerance (module docstring)
-OPTIONS = with_options(chattering=False, records=False)
+OPTIONS = with_options(chattering=False, records=False, grid_jumps=True)
 METHODS = st.sampled_from(["RK45", "DOP853", "LSODA", "Radau", "BDF", "RK23"])
 TOLERANCES = st.sampled_from([1e-8, 1e-6, 1e-10])
 
