@@ -22,6 +22,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
 import platform
 import shutil
 import stat
@@ -70,9 +71,25 @@ def _looks_like_sources(path: Path) -> bool:
     return (path / "CMakeLists.txt").is_file() and any((path / m / "model.c").is_file() for m in ("Dahlquist", "Stair"))
 
 
+def _cloned_from() -> list[Path]:
+    """The local repository this checkout was cloned from (``url`` of ``.git/config``: a CI clone of a clone
+    elsewhere), if it is a folder here; else none."""
+    try:
+        with open(_REPO / ".git" / "config", encoding="utf-8", errors="replace") as f:
+            text = f.read(1 << 16)
+    except OSError:
+        return []
+    match = re.search(r"^\s*url\s*=\s*(.+?)\s*$", text, re.M)
+    url = match.group(1) if match else ""
+    url = url[len("file://"):] if url.startswith("file://") else url
+    path = Path(url)
+    return [path.resolve()] if "://" not in url and path.is_absolute() and path.is_dir() else []
+
+
 def find_shared(name: str, env: str, marker: str) -> Path:
     """The test-data folder ``name``: ``$env`` if set, else ``shared/<name>`` beside the checkout or one of
-    its ancestors (or of the working directory's), the first that holds ``marker``; or :class:`Unavailable`."""
+    its ancestors (or of the working directory's, or of the local repository it was cloned from), the first
+    that holds ``marker``; or :class:`Unavailable`."""
     given = os.environ.get(env)
     if given:
         path = Path(given).expanduser()
@@ -80,7 +97,7 @@ def find_shared(name: str, env: str, marker: str) -> Path:
             raise Unavailable(f"${env} = {given!r} has no {marker}")
         return path.resolve()
     tried = []
-    for start in (_REPO, Path.cwd().resolve()):
+    for start in (_REPO, Path.cwd().resolve(), *_cloned_from()):
         for folder in (start, *start.parents):
             candidate = folder / "shared" / name
             if candidate not in tried:

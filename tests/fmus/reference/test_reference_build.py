@@ -137,6 +137,23 @@ def test_sources_are_found_from_the_environment_or_beside_an_ancestor(tmp_path, 
         rb.find_shared("nothing-here", "NO_SUCH_VARIABLE", "README.md")
 
 
+def test_a_clone_elsewhere_finds_the_data_beside_the_repository_it_was_cloned_from(tmp_path, monkeypatch):
+    origin = tmp_path / "work" / "main"  # CI clones the checkout into a folder of its own
+    origin.mkdir(parents=True)
+    data = tmp_path / "work" / "shared" / "external-fmus"
+    data.mkdir(parents=True)
+    (data / "README.md").write_text("x")
+    clone = tmp_path / "ci" / "main"
+    (clone / ".git").mkdir(parents=True)
+    (clone / ".git" / "config").write_text(f'[remote "origin"]\n\turl = {origin}\n\tfetch = +refs/heads/*\n')
+    monkeypatch.setattr(rb, "_REPO", clone)
+    monkeypatch.chdir(clone)
+    assert rb.find_shared("external-fmus", "NO_SUCH_VARIABLE", "README.md") == data.resolve()
+    (clone / ".git" / "config").write_text('[remote "origin"]\n\turl = https://example.org/x.git\n')
+    with pytest.raises(rb.Unavailable):
+        rb.find_shared("external-fmus", "NO_SUCH_VARIABLE", "README.md")
+
+
 def test_models_are_the_folders_with_the_versions_model_description(fake):
     src, _, _ = fake
     assert rb.models(src, "2.0") == ["Dahlquist"]
