@@ -67,9 +67,11 @@ def test_an_exported_diagrams_defaults_are_its_scenarios_run(built, target):
     assert float(next(v.start for v in md.modelVariables if v.name == "rk4_step")) == run["dt"] == DT
 
 
-@pytest.mark.parametrize("fmi_type", ["CoSimulation", "ModelExchange"])
-@pytest.mark.parametrize("version", ["2.0", "3.0"])
-@pytest.mark.parametrize("target", THESIS)
+# chapter 3's loop in model exchange: 20-25 s a version in FMPy's CVODE (its CS runs in the suite): a long check
+@pytest.mark.parametrize("target, version, fmi_type", [
+    pytest.param(target, version, fmi_type, marks=[pytest.mark.long] if (target, fmi_type) == (
+        "thesis.ch3.closed_loop", "ModelExchange") else [])
+    for target in THESIS for version in ("2.0", "3.0") for fmi_type in ("CoSimulation", "ModelExchange")])
 def test_every_exportable_runs_in_fmpy_with_nothing_but_its_defaults(built, target, version, fmi_type):
     res = simulate_fmu(str(built[(target, version)]), fmi_type=fmi_type)
     stop = float(read_model_description(str(built[(target, version)])).defaultExperiment.stopTime)
