@@ -3,8 +3,8 @@
     python -m fmus list
     python -m fmus export TARGET [--fmi 2.0|3.0] [--interfaces cs,me] [--out FILE.fmu] [--name ID] [--source-only]
 
-TARGET is a name of ``python -m fmus list`` (the plants, the thesis' controllers, a closed loop per
-chapter: :mod:`fmus.export.registry`) or ``module:function`` returning a symbolic model, a block with
+TARGET is a name of ``python -m fmus list`` (what installed applications register:
+:mod:`fmus.export.registry`) or ``module:function`` returning a symbolic model, a block with
 equations or a diagram of them. Errors print one line ``error: ...`` on stderr, never a traceback
 (:mod:`blocks.cli`, as ``python -m diagrams``). Exit status 2: bad arguments (an unknown command or
 option, a missing or unknown TARGET, FMI version or interface, a model name that is not a C
@@ -103,10 +103,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         if args.command == "list":
-            from fmus.export.registry import EXPORTABLES
+            from fmus.export.registry import exportables
 
-            width = max(map(len, EXPORTABLES))
-            for name, (_, line) in EXPORTABLES.items():
+            known = exportables()
+            width = max(map(len, known), default=0)
+            for name, (_, line) in known.items():
                 print(f"{name:<{width}}  {line}")
             code = 0
         else:

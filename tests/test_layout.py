@@ -73,3 +73,16 @@ def test_importing_blocks_loads_neither_diagrams_nor_fmus():
            "print(sorted({m.split('.')[0] for m in sys.modules} & {'diagrams', 'fmus'}))"
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+# The framework's packages name no module of the application (the thesis' blocks, robots and scenarios), not
+# even as a string that importlib loads: the application registers itself (fmus.exportables entry points).
+APPLICATION = ("diagrams.scenarios", "blocks.thesis", "blocks.robots")
+FRAMEWORK = ("fmus",)
+
+
+def test_the_framework_names_no_module_of_the_application():
+    named = [f"{path.relative_to(ROOT)}: {app}" for name, path in _modules().items()
+             if name.split(".")[0] in FRAMEWORK for app in APPLICATION if app in path.read_text(encoding="utf-8")]
+    assert not named, named
+

@@ -1,5 +1,7 @@
-"""The names ``python -m fmus export`` knows: the robot plants, the thesis' controllers and one closed
-loop per chapter, each as ``module:function`` (imported only when exported, so listing imports nothing).
+"""The names ``python -m fmus export`` knows: the tables that installed applications register under the
+entry-point group ``fmus.exportables`` (each ``name -> (module:function, one line)``, declared in the
+application's ``pyproject.toml``): the framework names no application. A function is imported only when
+it is exported, so listing imports nothing but the tables.
 
 A target that is not a registered name may be written ``module:function`` itself: the function is
 called without arguments and must return something :func:`fmus.export_fmu` takes (a
@@ -10,28 +12,34 @@ from __future__ import annotations
 
 import importlib
 import re
+import warnings
+from functools import cache
+from importlib.metadata import entry_points
 
 from blocks.symbolic.plant import as_identifier
 
-__all__ = ["EXPORTABLES", "TargetFailed", "load", "identifier"]
+__all__ = ["GROUP", "TargetFailed", "exportables", "load", "identifier"]
 
-#: name -> (module:function, one line)
-EXPORTABLES = {
-    "unicycle": ("blocks.robots.models:unicycle", "kinematic unicycle (2.1)-(2.2), (4.3)"),
-    "differential_drive": ("blocks.robots.models:differential_drive",
-                           "differential-drive robot, kinematics and dynamics (2.1)-(2.5)"),
-    "dynamic_robot": ("blocks.robots.models:dynamic_robot", "chapter 3's dynamic robot (3.2)-(3.4)"),
-    "thesis.ch2.ffoism_follower": ("diagrams.scenarios.thesis.exportables:ch2_ffoism_follower",
-                                   "FFOISM follower controller: FormationError (2.6)-(2.15) and torque law (2.31), (2.39)"),
-    "thesis.ch2.closed_loop": ("diagrams.scenarios.thesis.exportables:ch2_closed_loop",
-                               "2.5.2's closed loop with FFOISM: leader, controller, robot, disturbances (2.40)-(2.41)"),
-    "thesis.ch3.closed_loop": ("diagrams.scenarios.thesis.exportables:ch3_closed_loop",
-                               "3.5's hexagon with ADFOFTSMC (3.18)-(3.25) at 1 ms, five dynamic robots, seeded uncertainty"),
-    "thesis.ch4.dsm_controller": ("diagrams.scenarios.thesis.exportables:ch4_dsm_controller",
-                                  "discrete sliding-mode formation controller DSM (4.17), T = 0.1 s"),
-    "thesis.ch4.closed_loop": ("diagrams.scenarios.thesis.exportables:ch4_closed_loop",
-                               "4.4.2's circle with DSM, disturbance (4.28) and the unicycle follower (4.3)"),
-}
+#: the entry-point group whose objects are tables ``name -> (module:function, one line)``
+GROUP = "fmus.exportables"
+
+
+@cache
+def exportables() -> dict[str, tuple[str, str]]:
+    """Every registered name, from the tables of :data:`GROUP` (read once); a table that cannot be loaded
+    or is not such a table is left out with one warning naming it."""
+    names: dict[str, tuple[str, str]] = {}
+    for point in entry_points(group=GROUP):
+        try:
+            table = point.load()
+            entries = {str(k): (str(v[0]), str(v[1])) for k, v in dict(table).items()}
+        except Exception as exc:  # noqa: BLE001 - another package's table: said, not fatal
+            warnings.warn(f"export targets {point.value!r} ({GROUP}): {type(exc).__name__}: {exc}; left out",
+                          stacklevel=2)
+            continue
+        names.update(entries)
+    return names
+
 
 class TargetFailed(RuntimeError):
     """The function of an export target raised (not a bad target name: that is a ValueError)."""
@@ -49,9 +57,10 @@ def identifier(target: str) -> str:
 def load(target: str):
     """What ``target`` (a registered name or ``module:function``) builds; ValueError if it is neither
     or cannot be imported, :class:`TargetFailed` if its function raises."""
-    spec = EXPORTABLES[target][0] if target in EXPORTABLES else target
+    known = exportables()
+    spec = known[target][0] if target in known else target
     if not _TARGET.match(spec):
-        raise ValueError(f"unknown export target {target!r}: give a registered name ({', '.join(EXPORTABLES)}) "
+        raise ValueError(f"unknown export target {target!r}: give a registered name ({', '.join(known)}) "
                          "or module:function")
     module_name, _, function = spec.partition(":")
     try:

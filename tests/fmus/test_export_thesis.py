@@ -1,4 +1,4 @@
-"""The thesis' registered exportables (fmus/export/registry.py) as FMUs, FMI 2.0 and 3.0, CS and ME.
+"""The thesis' registered exportables (diagrams/scenarios/fmu_targets.py) as FMUs, FMI 2.0 and 3.0, CS and ME.
 
 * every FMU passes ``fmpy.validation``;
 * each closed loop's CS FMU (no inputs, ``rk4_step`` = the scenario's dt) gives, in FMPy, libcosim
@@ -25,7 +25,7 @@ from diagrams import Diagram, simulate
 from diagrams.scenarios.registry import get
 from diagrams.scenarios.thesis import ch2
 from fmus import FmuBlock, export_fmu
-from fmus.export.registry import EXPORTABLES, identifier, load
+from fmus.export.registry import exportables, identifier, load
 from tests.real_masters import RUNNERS
 
 pytestmark = pytest.mark.slow
@@ -36,6 +36,7 @@ CLOSED_LOOPS = {  # target: (horizon in s, [(exposed output, flat signal in the 
     "thesis.ch3.closed_loop": (0.2, [("z", "robots.z"), ("u", "ctrl.u")]),
     "thesis.ch4.closed_loop": (1.0, [("q", "follower.q"), ("U", "ctrl.U")]),
 }
+EXPORTABLES = exportables()
 THESIS = [name for name in EXPORTABLES if name.startswith("thesis.")]
 
 

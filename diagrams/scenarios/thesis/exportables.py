@@ -4,7 +4,7 @@ Each function returns what :func:`fmus.export_fmu` takes, built with its scenari
 parameters: a block with equations or a diagram with exposed inputs and outputs. A diagram carries
 its scenario's run as its ``experiment`` (start, end, master step): the exported FMU's default
 experiment and internal RK4 step are what the model was built and tested with. The names are
-registered in ``fmus/export/registry.py``.
+registered in :mod:`diagrams.scenarios.fmu_targets`.
 """
 
 from __future__ import annotations
