@@ -107,6 +107,20 @@ def entries_of(fmu) -> list[Raw]:
         return [stored(i.filename, z.read(i)) for i in z.infolist() if not i.is_dir()]
 
 
+def model_description(fmu) -> str:
+    """The text of an FMU's modelDescription.xml."""
+    with zipfile.ZipFile(fmu) as z:
+        return z.read("modelDescription.xml").decode()
+
+
+def rewritten(fmu, path, md=None, extra=()) -> Path:
+    """``fmu`` written again at ``path``: its model description replaced by ``md`` (if given), ``extra``
+    entries added."""
+    entries = [stored("modelDescription.xml", md.encode()) if md is not None and e.name == "modelDescription.xml"
+               else e for e in entries_of(fmu)]
+    return write_zip(path, entries + list(extra))
+
+
 _BUILT: dict = {}
 
 

@@ -77,7 +77,9 @@ class _Hybrid:
     def input_events(self, t, x):
         """Blocks whose discrete inputs, sampled at this communication point, need an event (at the run's
         first point, also those whose initial event waits for their inputs)."""
-        which, self.initial = self.initial, set()
+        which = self.initial
+        if which:  # once, at the run's first point
+            self.initial = set()
         if not self.sampling:
             return which
         us = self.c.probe(t, x)

@@ -4,12 +4,11 @@ modelDescription.xml with a document type (an external entity, entity expansion)
 parses it, without quoting what the entity would read."""
 
 import time
-import zipfile
 
 import pytest
 
 from fmus import FmuBlock, FmuError
-from tests.hostile_archives import entries_of, stored, symlink, tree, write_zip
+from tests.hostile_archives import entries_of, model_description, stored, symlink, tree, write_zip
 
 
 @pytest.mark.parametrize("name", ["../../evil.so", "/tmp/evil.so", "binaries/../../evil.so", "binaries\\..\\..\\e"])
@@ -29,16 +28,11 @@ def test_a_library_that_is_a_link_is_refused(fmu, tmp_path, tmp):
     assert tree(tmp) == set()
 
 
-def _md(fmu) -> str:
-    with zipfile.ZipFile(fmu) as z:
-        return z.read("modelDescription.xml").decode()
-
-
 @pytest.mark.parametrize("validate", [True, False])
 def test_a_model_description_with_entities_is_refused_before_parsing(fmu, tmp_path, tmp, validate):
     secret = tmp_path / "secret.txt"
     secret.write_text("TOP-SECRET")
-    md = _md(fmu)
+    md = model_description(fmu)
     xxe = md.replace('<fmiModelDescription', f'<!DOCTYPE x [<!ENTITY s SYSTEM "file://{secret}">]>\n'
                                              '<fmiModelDescription', 1).replace('modelName="Integrator"',
                                                                                 'modelName="&s;"')

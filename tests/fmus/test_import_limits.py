@@ -6,27 +6,15 @@ took 70 s to validate (10^6: hours); every start unpacked the whole FMU again.
 """
 
 import time
-import zipfile
 
 import pytest
 
 from fmus import FmuBlock, FmuError
-from tests.hostile_archives import entries_of, stored, tree, write_zip, zeros
-
-
-def _md(fmu) -> str:
-    with zipfile.ZipFile(fmu) as z:
-        return z.read("modelDescription.xml").decode()
-
-
-def _with(fmu, path, md=None, extra=()):
-    entries = [stored("modelDescription.xml", md.encode()) if md is not None and e.name == "modelDescription.xml"
-               else e for e in entries_of(fmu)]
-    return write_zip(path, entries + list(extra))
+from tests.hostile_archives import entries_of, model_description, rewritten, stored, tree, write_zip, zeros
 
 
 def test_a_zip_bomb_fmu_is_refused_before_anything_is_written(fmu, tmp_path, tmp):
-    bomb = _with(fmu, tmp_path / "bomb.fmu", extra=[zeros("resources/table.bin", 2 << 30, exact=False)])
+    bomb = rewritten(fmu, tmp_path / "bomb.fmu", extra=[zeros("resources/table.bin", 2 << 30, exact=False)])
     assert bomb.stat().st_size < 3 << 20
     t = time.perf_counter()
     with pytest.raises(FmuError, match=r"'bomb.fmu': entry 'resources/table.bin' would unpack to 2 GiB from "
@@ -42,7 +30,7 @@ def test_a_zip_bomb_fmu_is_refused_before_anything_is_written(fmu, tmp_path, tmp
 
 def test_limits_change_per_call_and_by_environment(fmu, tmp_path, tmp, monkeypatch):
     noise = stored("resources/noise.bin", bytes(range(256)) * 8192)  # 2 MiB, stored
-    path = _with(fmu, tmp_path / "noise.fmu", extra=[noise])
+    path = rewritten(fmu, tmp_path / "noise.fmu", extra=[noise])
     assert FmuBlock(path).inputs[0].name == "u"
     with pytest.raises(FmuError, match=r"more than the 1 MiB left of the limit of 1 MiB"):
         FmuBlock(path, limits={"unpacked": 1 << 20})
@@ -69,11 +57,11 @@ def test_an_oversized_model_description_is_refused_from_the_directory(fmu, tmp_p
 def _many(fmu, n: int, named=lambda i: f"p{i}") -> str:
     extra = "".join(f'<ScalarVariable name="{named(i)}" valueReference="{100 + i}" causality="parameter" '
                     f'variability="fixed"><Real start="1"/></ScalarVariable>\n' for i in range(n))
-    return _md(fmu).replace("</ModelVariables>", extra + "</ModelVariables>")
+    return model_description(fmu).replace("</ModelVariables>", extra + "</ModelVariables>")
 
 
 def test_more_variables_than_the_limit_are_refused_before_parsing(fmu, tmp_path, tmp):
-    path = _with(fmu, tmp_path / "many.fmu", _many(fmu, 200_000))
+    path = rewritten(fmu, tmp_path / "many.fmu", _many(fmu, 200_000))
     t = time.perf_counter()
     with pytest.raises(FmuError, match=r"'many.fmu' declares 200004 variables, more than the limit of 100000 "
                                        r"\(limits=\{'variables': \.\.\.\} or DIAGRAMS_MAX_VARIABLES"):
@@ -84,12 +72,12 @@ def test_more_variables_than_the_limit_are_refused_before_parsing(fmu, tmp_path,
 def test_validating_structured_names_costs_little(fmu, tmp_path, tmp):
     md = _many(fmu, 3000, named=lambda i: f"body.p{i}[{i % 7 + 1}]")
     t = time.perf_counter()
-    blk = FmuBlock(_with(fmu, tmp_path / "names.fmu", md))  # FMPy's parser alone: some 20 s
+    blk = FmuBlock(rewritten(fmu, tmp_path / "names.fmu", md))  # FMPy's parser alone: some 20 s
     assert time.perf_counter() - t < 10 and len(blk.md.modelVariables) == 3004
     bad = md.replace('name="body.p5[6]"', 'name="body.5p"')
     with pytest.raises(FmuError, match=r"breaks a rule of the FMI standard: \"body.5p\" .* is not a legal variable "
                                        r"name for naming convention \"structured\""):
-        FmuBlock(_with(fmu, tmp_path / "bad.fmu", bad))
+        FmuBlock(rewritten(fmu, tmp_path / "bad.fmu", bad))
 
 
 def test_array_sizes_and_event_indicators_are_bounded(tmp_path_factory, tmp_path, tmp, fmu):
@@ -99,16 +87,16 @@ def test_array_sizes_and_event_indicators_are_bounded(tmp_path_factory, tmp_path
     with pytest.raises(FmuError, match=r"its variables hold \d+ values \(their arrays' sizes\), more than the limit "
                                        r"of 100000"):
         FmuBlock(space, parameters={"n": 10 ** 6})
-    md = _md(space).replace('name="n" valueReference="2" causality="structuralParameter"',
+    md = model_description(space).replace('name="n" valueReference="2" causality="structuralParameter"',
                             'name="n" valueReference="2" causality="structuralParameter"', 1)
     huge = md.replace('start="2"', 'start="1000000000"', 1)
     with pytest.raises(FmuError, match=r"variable 'n': an array size \(a dimension's value reference\) of start "
                                        r"'1000000000', not a whole number from 0 to the limit of 100000 values"):
-        FmuBlock(_with(space, tmp_path / "huge.fmu", huge), validate=False)
-    events = _md(fmu).replace('numberOfEventIndicators="0"', 'numberOfEventIndicators="1000000000000"')
+        FmuBlock(rewritten(space, tmp_path / "huge.fmu", huge), validate=False)
+    events = model_description(fmu).replace('numberOfEventIndicators="0"', 'numberOfEventIndicators="1000000000000"')
     with pytest.raises(FmuError, match=r"numberOfEventIndicators=1000000000000 is not a whole number from 0 to the "
                                        r"limit of 100000"):
-        FmuBlock(_with(fmu, tmp_path / "events.fmu", events), validate=False)
+        FmuBlock(rewritten(fmu, tmp_path / "events.fmu", events), validate=False)
     assert tree(tmp) == set()
 
 
@@ -127,10 +115,10 @@ def test_array_sizes_and_event_indicators_are_bounded(tmp_path_factory, tmp_path
     ('<BaseUnit s="1"/>', '<BaseUnit s="1" factor="0"/>', r"unit 's': BaseUnit factor=0.0 offset=0.0 must be finite"),
 ])
 def test_the_values_the_importer_uses_are_checked_naming_the_attribute(fmu, tmp_path, tmp, old, new, why):
-    md = _md(fmu)
+    md = model_description(fmu)
     assert old in md
     with pytest.raises(FmuError, match=rf"'bad.fmu': {why}") as err:
-        FmuBlock(_with(fmu, tmp_path / "bad.fmu", md.replace(old, new, 1)), validate=False)
+        FmuBlock(rewritten(fmu, tmp_path / "bad.fmu", md.replace(old, new, 1)), validate=False)
     assert "\n" not in str(err.value)
     assert tree(tmp) == set()
 
