@@ -145,7 +145,7 @@ def do_step(fmu, t, h):
 
 # ------------------------------------------------------------------------------------------------ the builder
 def test_build_writes_only_the_fmus(zoo):
-    assert set(zoo) == set(fmu_zoo.FMUS) and len(zoo) == 14
+    assert set(zoo) == set(fmu_zoo.FMUS) and len(zoo) == len(fmu_zoo.FMUS) == 26
     out_dir = next(iter(zoo.values())).parent
     assert sorted(p.name for p in out_dir.iterdir()) == sorted(f"{n}-{v}.fmu" for n, v in fmu_zoo.FMUS)
     for (name, version), path in zoo.items():

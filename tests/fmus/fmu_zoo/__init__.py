@@ -2,7 +2,8 @@
 
 They exercise what tool FMUs do and our own exporter does not: state events, time events, every variable
 type, arrays, arrays sized by structural parameters (set in Configuration Mode), direct feedthrough with and
-without declared dependencies, input and output derivatives, FMU states, a failing ``doStep``, a model that
+without declared dependencies, input and output derivatives, directional and adjoint derivatives (from a model's
+Jacobian), a start value calculated from an input, FMU states, a failing ``doStep``, a model that
 ends the simulation itself (Stair's ``t_stop``: ``terminateSimulation``; FMI 2.0 Co-Simulation: ``fmi2DoStep``
 returns ``fmi2Discard`` and ``fmi2Terminated`` is true), events that need several passes of the event iteration,
 step events and an end of the simulation asked for by ``CompletedIntegratorStep`` (``Steps``), and a binary
@@ -11,6 +12,15 @@ model is built for FMI 2.0 and 3.0 with Model Exchange and Co-Simulation in one 
 only; ``NoOptional``: FMI 2.0 only; ``StateSpace``: FMI 3.0 only).  Co-Simulation integrates with classical RK4 at
 the fixed internal step ``CS_STEP`` (restarted after each event), stepping exactly onto time events and locating
 state events inside ``doStep``.
+
+The models for checks of an importer, and those wrong on purpose (their XML or C says something false):
+
+* ``InitFromInput``: der(x) = -x, y = x, with the start of x calculated from the input in Initialization Mode (x := u).
+* ``Oscillator``: der(x) = v, der(v) = -k x - c v + u, y = x + d u, w = v; directional (and adjoint) derivatives.
+* ``OscillatorHiddenDependency``: Oscillator whose XML says y depends on x only (its Outputs entry omits u).
+* ``OscillatorWrongDerivative``: Oscillator whose XML swaps the derivative= links (der(x) claims to be that of v).
+* ``OscillatorNoRestore``: Oscillator whose SetFMUstate returns OK but leaves the continuous states x, v unrestored.
+* ``OscillatorWrongDirectional``: Oscillator whose Jacobian (directional, adjoint) has d der(v)/d x = +k, not -k.
 
 ``src/``: ``zoo.h`` (the interface between a model and the API), ``zoo.c`` (variable access, events, FMU
 states, the CS solver), ``fmi2.c`` / ``fmi3.c`` (the API and state machine of each standard) and one C
@@ -53,6 +63,12 @@ MODELS = {
     "NoOptional": ("integrator.c", ("NO_OPTIONAL",), ("2.0",)),
     "StateSpace": ("statespace.c", (), ("3.0",)),
     "Steps": ("steps.c", (), ("2.0", "3.0")),
+    "InitFromInput": ("initfrominput.c", (), ("2.0", "3.0")),
+    "Oscillator": ("oscillator.c", (), ("2.0", "3.0")),
+    "OscillatorHiddenDependency": ("oscillator.c", (), ("2.0", "3.0")),
+    "OscillatorWrongDerivative": ("oscillator.c", (), ("2.0", "3.0")),
+    "OscillatorNoRestore": ("oscillator.c", ("NO_RESTORE",), ("2.0", "3.0")),
+    "OscillatorWrongDirectional": ("oscillator.c", ("WRONG_DIRECTIONAL",), ("2.0", "3.0")),
 }
 FMUS = tuple((name, version) for name, (_, _, versions) in MODELS.items() for version in versions)
 

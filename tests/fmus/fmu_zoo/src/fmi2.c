@@ -1,6 +1,7 @@
 /* The FMI 2.0 API (Model Exchange and Co-Simulation in one binary) for a zoo model (zoo.h).
  * Compiled with -DMODEL_GUID="{...}" (the guid of modelDescription.xml); with -DNO_OPTIONAL the binary does not export
  * the FMU state functions, fmi2GetDirectionalDerivative, fmi2SetRealInputDerivatives and fmi2GetRealOutputDerivatives.
+ * fmi2GetDirectionalDerivative gives J dvKnown from the model's Jacobian (model.jacobian), or fails if there is none.
  * Every call is checked against the state machine of the standard; an fmi2Error puts the instance into the error
  * state, from which only getters, fmi2SetFMUstate, fmi2Reset and fmi2FreeInstance lead on.  Errors are always
  * logged, debug messages (the events of Model Exchange) only with logging on.
@@ -269,8 +270,10 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedSta
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[], size_t nUnknown,
                                         const fmi2ValueReference vKnown_ref[], size_t nKnown,
                                         const fmi2Real dvKnown[], fmi2Real dvUnknown[]) {
-    BEGIN(ANY);
-    return fail(inst, "%s: directional derivatives are not provided", __func__);
+    BEGIN(GETTABLE);
+    char msg[256];
+    return zoo_derivatives(&inst->s, vUnknown_ref, nUnknown, vKnown_ref, nKnown, dvKnown, dvUnknown, false, msg,
+                           sizeof msg) ? fmi2OK : fail(inst, "%s: %s", __func__, msg);
 }
 #endif
 

@@ -5,6 +5,7 @@
  * fmi3SetFMUState, fmi3Reset and fmi3FreeInstance lead on.  Errors are always logged, debug messages (the events of
  * Model Exchange) only with logging on.  Structural parameters are set in Configuration Mode (from Instantiated; there
  * are no tunable ones, hence no Reconfiguration Mode); fmi3ExitConfigurationMode resizes the arrays (model.configure).
+ * fmi3GetDirectionalDerivative and fmi3GetAdjointDerivative work from the model's Jacobian (model.jacobian), if any.
  * The standard's other functions (other types, clocks, ...) exist and fail, as nothing in the zoo uses them.
  * A model ends the simulation by setting ev->terminate in an event (zoo.h): fmi3UpdateDiscreteStates returns
  * terminateSimulation = true (Model Exchange); fmi3DoStep stops at that event and returns fmi3OK with
@@ -314,6 +315,40 @@ fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte seriali
     return fmi3OK;
 }
 
+/* ------------------------------------------------------------------------------------------ partial derivatives */
+/* from the model's Jacobian (model.jacobian; without one they fail), of scalar variables: directional J seed with
+   nSeed = nKnowns and nSensitivity = nUnknowns, adjoint seed^T J with nSeed = nUnknowns and nSensitivity = nKnowns */
+static fmi3Status derivatives(Instance *c, const char *function, const fmi3ValueReference unknowns[],
+                              size_t nUnknowns, const fmi3ValueReference knowns[], size_t nKnowns,
+                              const fmi3Float64 seed[], size_t nSeed, fmi3Float64 sensitivity[], size_t nSensitivity,
+                              bool adjoint) {
+    char msg[256];
+    size_t n_seed = adjoint ? nUnknowns : nKnowns, n_sensitivity = adjoint ? nKnowns : nUnknowns;
+    if (model.jacobian && (nSeed != n_seed || nSensitivity != n_sensitivity))
+        return fail(c, "%s: nSeed = %zu and nSensitivity = %zu, expected %zu and %zu (one per %s and per %s)",
+                    function, nSeed, nSensitivity, n_seed, n_sensitivity, adjoint ? "unknown" : "known",
+                    adjoint ? "known" : "unknown");
+    return zoo_derivatives(&c->s, unknowns, nUnknowns, knowns, nKnowns, seed, sensitivity, adjoint, msg, sizeof msg)
+               ? fmi3OK
+               : fail(c, "%s: %s", function, msg);
+}
+
+#define DERIVATIVES_ARGS                                                                                           \
+    (fmi3Instance instance, const fmi3ValueReference unknowns[], size_t nUnknowns, const fmi3ValueReference knowns[], \
+     size_t nKnowns, const fmi3Float64 seed[], size_t nSeed, fmi3Float64 sensitivity[], size_t nSensitivity)
+
+fmi3Status fmi3GetDirectionalDerivative DERIVATIVES_ARGS {
+    BEGIN(GETTABLE);
+    return derivatives(inst, __func__, unknowns, nUnknowns, knowns, nKnowns, seed, nSeed, sensitivity, nSensitivity,
+                       false);
+}
+
+fmi3Status fmi3GetAdjointDerivative DERIVATIVES_ARGS {
+    BEGIN(GETTABLE);
+    return derivatives(inst, __func__, unknowns, nUnknowns, knowns, nKnowns, seed, nSeed, sensitivity, nSensitivity,
+                       true);
+}
+
 /* ------------------------------------------------------------------------------ what the zoo does not provide */
 #define UNSUPPORTED(function, why, params)          \
     fmi3Status function params {                    \
@@ -322,9 +357,6 @@ fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte seriali
     }
 
 #define NO_CLOCKS "there are no clocks"
-#define DERIVATIVES_ARGS                                                                                           \
-    (fmi3Instance instance, const fmi3ValueReference unknowns[], size_t nUnknowns, const fmi3ValueReference knowns[], \
-     size_t nKnowns, const fmi3Float64 seed[], size_t nSeed, fmi3Float64 sensitivity[], size_t nSensitivity)
 
 UNSUPPORTED(fmi3GetNumberOfVariableDependencies, "use the ModelStructure of modelDescription.xml",
             (fmi3Instance instance, fmi3ValueReference valueReference, size_t *nDependencies))
@@ -332,8 +364,6 @@ UNSUPPORTED(fmi3GetVariableDependencies, "use the ModelStructure of modelDescrip
             (fmi3Instance instance, fmi3ValueReference dependent, size_t elementIndicesOfDependent[],
              fmi3ValueReference independents[], size_t elementIndicesOfIndependents[],
              fmi3DependencyKind dependencyKinds[], size_t nDependencies))
-UNSUPPORTED(fmi3GetDirectionalDerivative, "directional derivatives are not provided", DERIVATIVES_ARGS)
-UNSUPPORTED(fmi3GetAdjointDerivative, "adjoint derivatives are not provided", DERIVATIVES_ARGS)
 UNSUPPORTED(fmi3GetIntervalDecimal, NO_CLOCKS, (VRS, fmi3Float64 intervals[], fmi3IntervalQualifier qualifiers[]))
 UNSUPPORTED(fmi3GetIntervalFraction, NO_CLOCKS,
             (VRS, fmi3UInt64 counters[], fmi3UInt64 resolutions[], fmi3IntervalQualifier qualifiers[]))

@@ -252,6 +252,41 @@ bool zoo_load(Sim *s, const void *snapshot, size_t size) {
     if (!zoo_snapshot_valid(snapshot, size)) return false;
     memcpy(&h, snapshot, sizeof h);
     s->state = h.state, s->time = h.time, s->t_in = h.t_in, s->ev = h.ev;
+#ifdef NO_RESTORE /* OscillatorNoRestore, wrong on purpose: the continuous states stay as they are */
+    size_t nx = zoo_nx(s->m);
+    double x[nx + 1];
+    memcpy(x, STATES(s->m), nx * sizeof(double));
     memcpy(s->m, (const char *)snapshot + sizeof h, model.size);
+    memcpy(STATES(s->m), x, nx * sizeof(double));
+#else
+    memcpy(s->m, (const char *)snapshot + sizeof h, model.size);
+#endif
+    return true;
+}
+
+bool zoo_derivatives(Sim *s, const unsigned unknown[], size_t nunknown, const unsigned known[], size_t nknown,
+                     const double seed[], double sensitivity[], bool adjoint, char *msg, size_t size) {
+    if (!model.jacobian) {
+        snprintf(msg, size, "%s derivatives are not provided", adjoint ? "adjoint" : "directional");
+        return false;
+    }
+    zoo_refresh(s);
+    memset(sensitivity, 0, (adjoint ? nknown : nunknown) * sizeof(double));
+    for (size_t i = 0; i < nunknown; i++) {
+        for (size_t j = 0; j < nknown; j++) {
+            double value;
+            if (!model.jacobian(s->m, unknown[i], known[j], &value)) {
+                const Variable *u = zoo_variable(unknown[i]), *k = zoo_variable(known[j]);
+                snprintf(msg, size, "no partial derivative of %s (value reference %u) by %s (value reference %u): "
+                         "the unknowns are derivatives and outputs, the knowns states and inputs",
+                         u ? u->name : "?", unknown[i], k ? k->name : "?", known[j]);
+                return false;
+            }
+            if (adjoint)
+                sensitivity[j] += seed[i] * value;
+            else
+                sensitivity[i] += value * seed[j];
+        }
+    }
     return true;
 }

@@ -70,6 +70,10 @@ typedef struct {
     /* after an accepted integrator step at t (ME: CompletedIntegratorStep; CS: each internal step): true asks for an
        event (enterEventMode); *terminate ends the simulation (terminateSimulation) */
     bool (*completed)(Model *m, double t, bool *terminate);
+    /* the partial derivative d unknown / d known (the Jacobian's element) into *value, for unknown_vr among the
+       derivatives and outputs and known_vr among the states and inputs; false: not such a pair.  NULL: directional
+       and adjoint derivatives are not provided (providesDirectionalDerivative(s)="false") */
+    bool (*jacobian)(const Model *m, unsigned unknown_vr, unsigned known_vr, double *value);
 } ModelInfo;
 
 extern const ModelInfo model;
@@ -127,5 +131,10 @@ size_t zoo_snapshot_size(void);
 void zoo_save(const Sim *s, void *snapshot);
 bool zoo_snapshot_valid(const void *snapshot, size_t size);
 bool zoo_load(Sim *s, const void *snapshot, size_t size);
+/* directional (adjoint = false: sensitivity = J seed, over nunknown unknowns) or adjoint (adjoint = true:
+   sensitivity = seed^T J, over nknown knowns) derivatives from model.jacobian, J the Jacobian of the unknowns by the
+   knowns (value references); false with a message in msg if the model gives none or a pair has no element */
+bool zoo_derivatives(Sim *s, const unsigned unknown[], size_t nunknown, const unsigned known[], size_t nknown,
+                     const double seed[], double sensitivity[], bool adjoint, char *msg, size_t size);
 
 #endif
