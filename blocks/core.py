@@ -253,6 +253,10 @@ class Block:
         inputs at t0 (a model-exchange FMU with inputs): the master calls
         :meth:`handle_event` once at t0, after the sampled blocks' hits there,
         before t0 is logged.
+    needs_start : bool
+        True when the block computes nothing before :meth:`start` (an FMU, whose
+        instance exists from start to stop): analyses at a point (linearize, trim,
+        check_block) start it there, and stop it after.
     accepts_input_slopes : bool
         Co-simulation: True when :meth:`do_step` takes ``slopes`` (input derivatives).
     can_roll_back : bool
@@ -276,6 +280,7 @@ class Block:
     n_events: int = 0
     needs_completed_step: bool = False
     needs_initial_event: bool = False
+    needs_start: bool = False
     accepts_input_slopes: bool = False
     can_roll_back: bool = False
     output_derivative_order: int = 0

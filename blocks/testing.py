@@ -5,8 +5,15 @@ On random finite inputs (uniform in [-1, 1] unless ``inputs=`` says otherwise) a
 (outputs, derivatives, update, event indicators), (b) the declared direct feedthrough against a
 numerical probe (an input-free output must not move with an input; a declared dependency must
 show at least once), (c) that ``start(t0)`` resets the block (two runs after ``start`` give the
-same bits) and (d) that each declared :class:`~blocks.core.Parameter` refuses NaN. Every problem
-found is listed in one :class:`BlockCheckError`; else a :class:`BlockCheckReport` is returned.
+same bits; a co-simulation block advanced by ``do_step``) and (d) that each declared
+:class:`~blocks.core.Parameter` refuses NaN. Every problem found is listed in one
+:class:`BlockCheckError`; else a :class:`BlockCheckReport` is returned.
+
+A block may add to this: ``input_ranges()`` (``{port: (low, high)}`` or ``{port: f(rng)}``: where its
+inputs are drawn, unless ``inputs=`` says otherwise) and ``own_checks()`` (``[(name, check)]``, a
+check ``f(block, problems, rng, n, t0, draw)`` that appends what it finds, or, where it does not
+apply, the reason as a string); an FMU's are in :mod:`fmus.importer.checks`. A block that computes
+nothing before it starts (``needs_start``) is started at ``t0`` for the checks and stopped after.
 """
 
 from __future__ import annotations
@@ -24,6 +31,7 @@ from .errors import BlockError, ParameterError
 __all__ = ["BlockCheckError", "BlockCheckReport", "check_block"]
 
 CHECKS = ("contract", "feedthrough", "reset", "parameters")
+_TEXT = ("str", "bytes")  # port types whose values are no numbers
 
 
 class BlockCheckError(BlockError):
@@ -53,11 +61,9 @@ class BlockCheckReport:
 
 def _whole_block_skip(block) -> str | None:
     package = type(block).__module__.split(".")[0]
-    if package == "fmus":
-        return "an FMU block: its behaviour is the FMU's (fmus' own tests check the import)"
     if package == "diagrams":
         return "a diagram or master-side block: check its blocks one by one"
-    if block.cosim:
+    if block.cosim and type(block).compute_outputs is Block.compute_outputs:
         return "a co-simulation block advances itself with do_step(); there is no compute_outputs() to probe"
     return None
 
@@ -68,11 +74,14 @@ def _samplers(block, inputs) -> list[Callable]:
     unknown = sorted(set(inputs) - set(names))
     if unknown:
         raise BlockError(f"check_block: {block.describe()} has no input {unknown[0]!r}; inputs: {names}")
+    own = getattr(block, "input_ranges", None)
+    inputs = {**(own() if callable(own) else {}), **inputs}
     out = []
     for p in block.inputs:
         spec = inputs.get(p.name, (-1.0, 1.0))
         if callable(spec):
-            out.append(lambda rng, f=spec, p=p: np.asarray(f(rng), dtype=float).reshape(p.size))
+            kind = object if p.dtype in _TEXT else float  # a str or bytes port: its values as they are
+            out.append(lambda rng, f=spec, p=p, kind=kind: np.asarray(f(rng), dtype=kind).reshape(p.size))
         else:
             lo, hi = spec
             out.append(lambda rng, lo=lo, hi=hi, p=p: rng.uniform(lo, hi, p.size))
@@ -92,8 +101,15 @@ def _outputs(block, t, x, u, method="compute_outputs"):
     if block.outputs_are_states and type(block).compute_outputs is Block.compute_outputs:
         ys = checked_outputs(block, (x,), "initial_state")  # the master reads the states as the outputs
         return [np.asarray(ys[0], dtype=float).reshape(block.outputs[0].size)]
+    if block.hybrid and block.discrete_inputs and u is not None and block.input_event(u):
+        block.handle_event(t, x, u)  # discrete inputs are taken at an event, as the master does
     ys = checked_outputs(block, block.compute_outputs(t, x, u if block.feedthrough else None), method)
-    return [np.asarray(y, dtype=float).reshape(p.size) for p, y in zip(block.outputs, ys)]
+    return [np.asarray(y, dtype=object if p.dtype in _TEXT else float).reshape(p.size)
+            for p, y in zip(block.outputs, ys)]
+
+
+def _bits(y: np.ndarray) -> bytes:
+    return y.tobytes() if y.dtype != object else repr(y.tolist()).encode()
 
 
 def _contract(block, rng, draw, state, t0, n, problems):
@@ -102,7 +118,7 @@ def _contract(block, rng, draw, state, t0, n, problems):
         _run(problems, "start()", block.start, t0)
         ys = _run(problems, "compute_outputs()", _outputs, block, t, x, u)
         if ys is not None:
-            bad = [p.name for p, y in zip(block.outputs, ys) if not np.all(np.isfinite(y))]
+            bad = [p.name for p, y in zip(block.outputs, ys) if y.dtype != object and not np.all(np.isfinite(y))]
             if bad:
                 problems.append(f"compute_outputs() gave non-finite values on output(s) {bad} "
                                 f"for finite inputs and states (t = {t:g})")
@@ -152,8 +168,10 @@ def _sequence(block, rng_inputs, x0, t0, steps):
     x, bits = (None if x0 is None else np.array(x0, dtype=float)), []
     for k, u in enumerate(rng_inputs[:steps]):
         t = t0 + block.offset + k * dt
-        bits.extend(y.tobytes() for y in _outputs(block, t, x, u))
-        if block.n_dstates:
+        bits.extend(_bits(y) for y in _outputs(block, t, x, u))
+        if block.cosim:
+            block.do_step(t, dt, u)
+        elif block.n_dstates:
             x = np.asarray(block.update(t, x, u), dtype=float)
         elif block.n_states:
             x = x + dt * np.asarray(block.derivatives(t, x, u), dtype=float)
@@ -205,20 +223,37 @@ def check_block(block, *, seed: int = 0, n: int = 20, inputs: dict | None = None
         return report
     rng = np.random.default_rng(seed)
     draw = _samplers(block, inputs)
+    if unused_dependencies not in ("error", "report"):
+        raise BlockError(f"check_block: unused_dependencies = {unused_dependencies!r} must be 'error' or 'report'")
+    if block.needs_start:  # its initial state is known once it runs (an FMU): started here, stopped after
+        block.start(t0)
+    try:
+        _checks(block, report, rng, draw, n, t0, unused_dependencies)
+    finally:
+        if block.needs_start:
+            block.stop()
+    return report
+
+
+def _checks(block, report, rng, draw, n, t0, unused_dependencies):
     nx = block.n_states or block.n_dstates
     x_init = np.asarray(block.initial_state(), dtype=float) if nx else None
 
     def state():
         return None if x_init is None else x_init + rng.uniform(-1.0, 1.0, nx)
 
-    if unused_dependencies not in ("error", "report"):
-        raise BlockError(f"check_block: unused_dependencies = {unused_dependencies!r} must be 'error' or 'report'")
     problems: list[str] = []
     unused = report.unused_dependencies
+    own = getattr(block, "own_checks", None)
+    extra = [(name, run if isinstance(run, str) else lambda run=run: run(block, problems, rng, n, t0, draw))
+             for name, run in (own() if callable(own) else [])]
     for name, run in (("contract", lambda: _contract(block, rng, draw, state, t0, n, problems)),
                       ("feedthrough", lambda: _feedthrough(block, rng, draw, state, t0, n, problems, unused)),
                       ("reset", lambda: _reset(block, rng, draw, t0, n, problems)),
-                      ("parameters", lambda: _parameters(block, problems))):
+                      ("parameters", lambda: _parameters(block, problems)), *extra):
+        if isinstance(run, str):  # a block's own check that does not apply, and why
+            report.skipped[name] = run
+            continue
         if name == "feedthrough" and not (block.inputs and block.feedthrough):
             report.skipped[name] = ("no inputs" if not block.inputs else
                                     "no output depends on an input (compute_outputs gets u = None)")
@@ -237,4 +272,3 @@ def check_block(block, *, seed: int = 0, n: int = 20, inputs: dict | None = None
         problems += [f"feedthrough: {p}" for p in unused]
     if problems:
         raise BlockCheckError(block.describe(), problems)
-    return report

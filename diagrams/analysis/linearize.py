@@ -19,13 +19,17 @@ def linearize(diagram: Diagram, t: float = 0.0, x=None, u=None):
     vector, or ``{block: values}`` over the initial states; ``u``: None (zeros), the stacked input
     vector, or ``{input: values}``. Exact where blocks give their Jacobians (a PlantBlock of a
     SymbolicPlant, a continuous StateSpace), central finite differences of the other blocks'
-    methods; ``sys.jacobians`` says which, per block (:mod:`diagrams.analysis.model`).
+    methods; ``sys.jacobians`` says which, per block (:mod:`diagrams.analysis.model`). A model-exchange
+    FMU is started at ``t`` for it (its initial event with the inputs the diagram gives it at ``u`` and
+    the other blocks' initial states), its states then set to ``x``, and stopped after; its Jacobians
+    come from its directional derivatives where it provides them, else by central differences.
     """
     import control
 
     model = PointModel(diagram, "linearize")
-    xv, uv = model.state_vector(x), model.input_vector(u)
-    A, B, C, D, how = model.jacobian(float(t), xv, uv)
+    uv = model.input_vector(u)
+    with model.running(float(t), uv):
+        A, B, C, D, how = model.jacobian(float(t), model.state_vector(x), uv)
     names = dict(outputs=model.output_names or None, states=model.state_names or None, name=diagram.name)
     if B.shape[1]:
         sys = control.ss(A, B, C, D, 0, inputs=model.input_names, **names)

@@ -9,12 +9,17 @@ method ``jacobians(t, x, u) -> (dfdx, dfdu, dgdx, dgdu)`` over its stacked state
 :class:`~blocks.StateSpace`'s matrices) and central finite differences of its own methods otherwise;
 they are joined along the wiring in feedthrough order, so an exact block stays exact.
 
+Blocks that compute nothing before they start (``needs_start``: a model-exchange FMU) are started at the point
+for the analysis and stopped after (:meth:`PointModel.running`).
+
 Refused, with the block named: sampled, co-simulation and ``linearizable = False`` blocks (a
 transport delay), an input neither wired nor exposed, and algebraic loops. Hybrid blocks are taken
 in their current mode (a relay's is held).
 """
 
 from __future__ import annotations
+
+from contextlib import contextmanager
 
 import numpy as np
 
@@ -24,7 +29,7 @@ from ..errors import AlgebraicLoopError, DiagramError
 from ..engine.nodes import block_of, feedthrough_order, ports_of
 from ..graph import Diagram, flatten
 
-__all__ = ["PointModel", "block_jacobians"]
+__all__ = ["PointModel", "block_jacobians", "difference_jacobians"]
 
 
 def _fd_step(v: np.ndarray) -> np.ndarray:
@@ -33,15 +38,19 @@ def _fd_step(v: np.ndarray) -> np.ndarray:
 
 def block_jacobians(blk: Block, t: float, x, u: tuple) -> tuple[np.ndarray, ...]:
     """``(dfdx, dfdu, dgdx, dgdu, how)`` of one block at ``(t, x, u)``: ``u`` its inputs (one array per
-    port), ``f`` its derivatives, ``g`` its outputs stacked; ``how`` is ``"exact"`` or ``"finite differences"``."""
+    port), ``f`` its derivatives, ``g`` its outputs stacked; ``how`` is ``"exact"``, ``"finite differences"``, or
+    what a block's own ``jacobians`` says (an FMU's: its directional derivatives; it returns None to be
+    differenced)."""
     n = blk.n_states
     uf = np.concatenate([np.asarray(v, dtype=float) for v in u]) if u else np.zeros(0)
     own = getattr(blk, "jacobians", None)
-    if callable(own):  # a block that gives its own: (dfdx, dfdu, dgdx, dgdu) over its stacked x and u
-        fx, fu, gx, gu = own(t, x, u)
+    given = own(t, x, u) if callable(own) else None  # (dfdx, dfdu, dgdx, dgdu[, how]) over its stacked x and u
+    if given is not None:
+        fx, fu, gx, gu = given[:4]
         ny = sum(p.size for p in blk.outputs)
         return (np.asarray(fx, dtype=float).reshape(n, n), np.asarray(fu, dtype=float).reshape(n, uf.size),
-                np.asarray(gx, dtype=float).reshape(ny, n), np.asarray(gu, dtype=float).reshape(ny, uf.size), "exact")
+                np.asarray(gx, dtype=float).reshape(ny, n), np.asarray(gu, dtype=float).reshape(ny, uf.size),
+                given[4] if len(given) > 4 else "exact")
     num = getattr(blk, "num", None)
     if num is not None and hasattr(num, "dfdx"):  # a PlantBlock: the plant's exact Jacobians
         xl, ul = list(map(float, x)), list(map(float, uf))
@@ -52,6 +61,14 @@ def block_jacobians(blk: Block, t: float, x, u: tuple) -> tuple[np.ndarray, ...]
                 np.asarray(num.dgdu(xl, ul), dtype=float).reshape(ny, uf.size), "exact")
     if type(blk).__name__ in ("StateSpace", "TransferFunction") and hasattr(blk, "A") and blk.sample_time is None:
         return blk.A, blk.B, blk.C, blk.D, "exact"
+    return difference_jacobians(blk, t, x, u)
+
+
+def difference_jacobians(blk: Block, t: float, x, u: tuple) -> tuple[np.ndarray, ...]:
+    """:func:`block_jacobians` by central differences of the block's own ``derivatives`` and
+    ``compute_outputs``, whatever the block offers (each probe sets its whole point)."""
+    n = blk.n_states
+    uf = np.concatenate([np.asarray(v, dtype=float) for v in u]) if u else np.zeros(0)
     cuts = np.cumsum([0] + [p.size for p in blk.inputs])
 
     def split(vec):
@@ -143,6 +160,28 @@ class PointModel:
                 raise AlgebraicLoopError(f"{self.what}: algebraic loop through blocks {names}: not handled here "
                                          "(give one of its blocks no direct feedthrough)", names)
         self.order = [comp[0] for comp, _ in order.components]
+
+    # -- blocks that run only once started ------------------------------------------------------
+    @contextmanager
+    def running(self, t: float, u):
+        """Within: the blocks that compute nothing before ``start`` (``needs_start``: an FMU) started at ``t``;
+        one whose initial event waits for its inputs (``needs_initial_event``) has had it, with the inputs the
+        diagram gives it at ``(t, initial states, u)``, as the master gives them at t0. Stopped on leaving."""
+        started = [b for b, blk in self.blocks.items() if blk.needs_start]
+        try:
+            for b in started:
+                self.blocks[b].start(t)
+            waiting = [b for b in started if self.blocks[b].needs_initial_event]
+            if waiting:
+                x0 = self.state_vector(None)
+                _, _, _, ins = self.evaluate(t, x0, u)
+                for b in waiting:
+                    a, c = self.state_slice.get(b, (0, 0))
+                    self.blocks[b].handle_event(t, x0[a:c], ins[b])
+            yield self
+        finally:
+            for b in started:
+                self.blocks[b].stop()
 
     # -- points --------------------------------------------------------------------------------
     def state_vector(self, x) -> np.ndarray:

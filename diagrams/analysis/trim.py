@@ -50,9 +50,14 @@ def trim(diagram: Diagram, x=None, u=None, y: dict | None = None, *, fix_states=
     (SciPy's trust-region reflective) with the diagram's Jacobian (:mod:`.model`: exact where the
     blocks give theirs). Raises :class:`DiagramError` unless every residual ends below ``tol``.
     """
+    model = PointModel(diagram, "trim")
+    with model.running(t, model.input_vector(u)):
+        return _solve(model, x, u, y, fix_states, free_inputs, t, tol)
+
+
+def _solve(model, x, u, y, fix_states, free_inputs, t, tol) -> Trim:
     from scipy.optimize import least_squares
 
-    model = PointModel(diagram, "trim")
     x0, u0 = model.state_vector(x), model.input_vector(u)
     fixed = _indices(fix_states, model.state_names, "fixed state", "a state")
     free_x = [i for i in range(model.n_states) if i not in fixed]

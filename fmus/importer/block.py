@@ -29,12 +29,23 @@ refused with a one-line :class:`FmuError`.
   of the diagram; a *hybrid* block too: it reports time events, event
   indicators and step events, and :meth:`handle_event` runs the event iteration
   of the standard (FMI 2.0 ``fmi2NewDiscreteStates``, FMI 3.0
-  ``fmi3UpdateDiscreteStates``). An FMU with inputs leaves its initialization
-  in event mode (``needs_initial_event``): its initial event iteration runs
-  once the master sets its inputs at t0, after the sampled blocks' hits there
-  (a clock of the FMU that ticks at t0 then reads the wired inputs, not their
-  start values); a call at another time or state first completes it with the
-  inputs last set.
+  ``fmi3UpdateDiscreteStates``).
+
+An FMU with inputs stays in initialization mode after :meth:`start` until the
+inputs at t0 are known, so that what it calculates from them (a state whose start
+is ``initial="calculated"`` from an input, an output there) sees their values,
+not their start values. Model exchange (``needs_initial_event``): the master sets
+them at t0, from the diagram's first evaluation, after the sampled blocks' hits
+there, and the initialization ends with the initial event iteration (a clock of
+the FMU that ticks at t0 then reads the wired inputs); a call at another time or
+state, or for the derivatives (FMI 2.0 has no ``GetDerivatives`` in
+initialization mode), first ends it with the inputs set so far. Co-simulation: the
+initialization ends where its outputs are first read (its inputs set before, where
+it has direct feedthrough: the master evaluates them first) or at the first
+``doStep``: an FMU's outputs in initialization mode need not be those at t0 yet (a
+sampled part whose first hit comes with the end of the initialization: this
+project's exports). A co-simulation FMU without direct feedthrough therefore
+starts from its inputs' start values, as before the inputs are known.
 
 An FMU that ends the simulation (``terminateSimulation``: at an event, after a
 completed integrator step, or in ``doStep``) is frozen where it ended, at the
@@ -72,6 +83,8 @@ from .archive import FmuError, Unpacked, check_binary, open_fmu
 from .binding import STATUS, load, release
 from .fmi2 import Fmi2
 from .fmi3 import Fmi3
+from .checks import fmu_checks, input_ranges
+from .jacobians import fmu_jacobians
 from .variables import FLOATS, Group, declared_unit, number, port_type, size, vector_ports
 
 __all__ = ["FmuBlock", "FmuError"]
@@ -114,6 +127,7 @@ class FmuBlock(Block):
     """
 
     accepts_input_slopes = True  # do_step takes slopes (blocks.core's co-simulation protocol)
+    needs_start = True  # an instance exists from start() to stop() only
 
     def __init__(self, path, interface: str = "auto", parameters: dict | None = None,
                  start: dict | None = None, step_size: float | None = None, tolerance: float | None = None,
@@ -182,7 +196,7 @@ class FmuBlock(Block):
         self._ports(vectors, observe)
         for name, value in (start or {}).items():
             self.set_start(name, value)
-        self.fmu, self.log = None, []
+        self.fmu, self.log, self._in_init, self._failed = None, [], False, False
         self._t_stop, self._stop_message = inf, None  # where the FMU ended the simulation (see the module)
         if interface == "cs":
             step = step_size if step_size is not None else (
@@ -207,6 +221,7 @@ class FmuBlock(Block):
         group = vector_ports if vectors else (lambda vs: [(v.name, [v]) for v in vs])
         self.in_ports, self.out_ports = group(ins), group(outs)
         observed = self._observed(observe, usable)
+        self.observed_names = [v.name for v in observed]
         self.out_ports += [(v.name, [v]) for v in observed]
         port_of = {v.name: name for name, vs in self.in_ports for v in vs}
         deps = {u.variable.name: u.dependencies for u in md.outputs}
@@ -352,13 +367,15 @@ class FmuBlock(Block):
         fmi.setup_experiment(self.tolerance, t0)
         self._apply_values()
         fmi.enter_initialization_mode(self.tolerance, t0)
-        fmi.exit_initialization_mode()
+        self._in_init = bool(self._in)  # until the inputs at t0 are set (_leave_init)
+        if not self._in_init:
+            fmi.exit_initialization_mode()
         if self.interface == "me":
             self._me_buffers()
             self._forget_point()
             self._d_set = None
             self.next_time = None
-            if self._in:  # in event mode until the master sets the inputs at t0 (handle_event)
+            if self._in:  # in initialization mode until the master sets the inputs at t0 (handle_event)
                 self._x0 = self._get_states()
                 self._t_set, self._x_set, self.needs_initial_event = t0, list(self._x0), True
                 return
@@ -367,6 +384,17 @@ class FmuBlock(Block):
                 raise TerminateSimulation(self._stop_message)
             fmi.enter_continuous_time_mode()
             self._x0 = self._get_states()
+
+    def _leave_init(self) -> None:
+        """``ExitInitializationMode``, once the inputs at t0 are set (an FMU with inputs waits in
+        initialization mode for them, so that what it calculates from them at t0 sees their values)."""
+        if self._in_init:
+            self._in_init = False
+            try:
+                self._fmi.exit_initialization_mode()
+            except Exception:
+                self.stop()  # as a failed start: the instance freed at once
+                raise
 
     def _groups(self, ports, write):
         by_type: dict[tuple, list] = {}
@@ -425,10 +453,12 @@ class FmuBlock(Block):
         fmu, fmi, self.fmu, self._fmi = getattr(self, "fmu", None), getattr(self, "_fmi", None), None, None
         if fmu is not None:
             fmi = fmi or self._fmi_class(fmu, self._check)
-            try:
-                fmi.terminate()
+            try:  # not in initialization mode, nor after an error (the standard allows FreeInstance only)
+                if not self._in_init and not self._failed:
+                    fmi.terminate()
             except Exception:  # noqa: BLE001 - an FMU in error may refuse; free it anyway
                 pass
+            self._in_init = self._failed = False
             try:
                 fmi.free_instance()
             finally:
@@ -452,6 +482,7 @@ class FmuBlock(Block):
             self._fail(function, status)
 
     def _fail(self, function, status):
+        self._failed = status >= 3  # fmi<N>Error or Fatal: only FreeInstance may follow
         log = "; ".join(list(self.log)[-10:]) or "no log message"
         label = STATUS[status] if 0 <= status < len(STATUS) else f"illegal status {status}"
         raise FmuError(f"FMU {self.fmu.instanceName if self.fmu else self.path.name!r}: {function} returned "
@@ -575,18 +606,25 @@ class FmuBlock(Block):
         there (see the module docstring); (CS) the inputs set first where they are given."""
         if self.interface == "me":
             self._set_point(t, x, u)
-            if not self._dx_fresh and self.n_states and self._t_stop == inf:
+            if not self._dx_fresh and self.n_states and self._t_stop == inf and not self._in_init:
                 self._check(self._f_dx(self.c, self._dx, self.n_states), "GetDerivatives")
                 self._dx_fresh = True
         elif self._t_stop != inf:
             self._stopped_at(t)
-        elif u is not None and self._in:
-            self.t = t
-            self._set_inputs(u)
+        else:
+            if u is not None and self._in:
+                self.t = t
+                self._set_inputs(u)
+            self._leave_init()  # co-simulation: its outputs are read once initialized
         return self._get_outputs()
 
     def derivatives(self, t, x, u):
-        """dx/dt at ``(t, x, u)`` (zero where the FMU ended the simulation: it goes no further)."""
+        """dx/dt at ``(t, x, u)`` (zero where the FMU ended the simulation: it goes no further). Still in
+        initialization mode, it ends there with the inputs ``u`` (FMI 2.0 has no ``GetDerivatives`` in it); the
+        initial event iteration still waits for :meth:`handle_event`."""
+        if self._in_init:
+            self._set_all_inputs(u)
+            self._leave_init()
         self._set_point(t, x, u)
         if not self._dx_fresh:  # GetDerivatives at the point set, unless called there already
             if self._t_stop != inf:
@@ -594,6 +632,21 @@ class FmuBlock(Block):
             self._check(self._f_dx(self.c, self._dx, self.n_states), "GetDerivatives")
             self._dx_fresh = True
         return list(self._dx[: self.n_states])
+
+    def own_checks(self) -> list:
+        """What :func:`blocks.testing.check_block` checks of an FMU beyond every block's contract
+        (:mod:`.checks`: derivative links, directional derivatives, FMU state, a run alone)."""
+        return fmu_checks(self)
+
+    def input_ranges(self) -> dict:
+        """Where :func:`~blocks.testing.check_block` draws the inputs: [-1, 1] within each variable's
+        min/max; a String or Binary input keeps its start value."""
+        return input_ranges(self)
+
+    def jacobians(self, t, x, u):
+        """``(dfdx, dfdu, dgdx, dgdu, how)`` at ``(t, x, u)`` from the FMU's directional (or adjoint)
+        derivatives; None where it offers none (the analyses then take differences): :mod:`.jacobians`."""
+        return fmu_jacobians(self, t, x, u)
 
     def do_step(self, t, h, u, slopes=None):
         """One communication step from ``t`` to ``t + h``.
@@ -611,6 +664,7 @@ class FmuBlock(Block):
                 u = tuple(ui if si is None else [a + 0.5 * h * b for a, b in zip(ui, si)]
                           for ui, si in zip(u, slopes))
             self._set_inputs(u)
+            self._leave_init()
             if slopes is not None and self.can_interpolate_inputs:
                 self._set_input_derivatives(slopes)
         ended = self._fmi.do_step(t, h)
@@ -656,6 +710,7 @@ class FmuBlock(Block):
         if self.output_derivative_order < 1:
             raise FmuError(f"FMU {self.path.name!r} does not provide output derivatives "
                            "(maxOutputDerivativeOrder = 0)")
+        self._leave_init()
         out = []
         for var in dict(self.out_ports)[port]:
             n = self.size(var)
@@ -677,6 +732,7 @@ class FmuBlock(Block):
         simulation); free it with :meth:`free_state`."""
         if not self.can_roll_back:
             raise FmuError(f"FMU {self.path.name!r} cannot get and set its state (canGetAndSetFMUstate is false)")
+        self._leave_init()  # a snapshot of a started FMU, with the inputs set so far
         return (self._fmi.get_fmu_state(), self.t, self._t_stop, self._stop_message)
 
     def set_state(self, snapshot) -> None:
@@ -742,21 +798,28 @@ class FmuBlock(Block):
             return list(x)
         self._fmi.enter_continuous_time_mode()
         self._forget_point()
-        return self._get_states() if changed else list(x)
+        return self._get_states() if changed or x is None else list(x)
 
     def _initial_event(self, u):
-        """The initial event iteration, still in the event mode initialization left: the inputs ``u`` set
-        (all of them: event mode takes discrete ones too; None: those set already); the states after it."""
+        """The end of the initialization and the initial event iteration: the inputs ``u`` set in
+        initialization mode (all of them; None: those set already), ``ExitInitializationMode``, the event
+        iteration; the states after it."""
         self.needs_initial_event = False
-        if u is not None:
-            self._d_set = self._discrete_values(u) if self._in_discrete else None
-            self._set_inputs(u)
+        self._set_all_inputs(u)
+        self._leave_init()
         self._event_iteration()
         if self._t_stop != inf:
             return list(self._x0)
         self._fmi.enter_continuous_time_mode()
         self._forget_point()
-        return self._get_states()
+        self._x0 = self._get_states()  # the initial state, once initialized
+        return list(self._x0)
+
+    def _set_all_inputs(self, u) -> None:
+        """Every input of ``u``, discrete ones too (initialization and event mode take them); None: nothing."""
+        if u is not None:
+            self._d_set = self._discrete_values(u) if self._in_discrete else None
+            self._set_inputs(u)
 
     def _event_iteration(self) -> bool:
         """New discrete states until the FMU needs no more; records the next time event. Where the FMU ends

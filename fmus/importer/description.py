@@ -50,6 +50,9 @@ _INT_RANGE = {"Integer": (-2**31, 2**31 - 1), "Enumeration": (-2**63, 2**63 - 1)
               "UInt64": (0, 2**64 - 1)}
 _FLOATS = {"Real", "Float64", "Float32"}
 _C_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+# FMI 3.0's interface elements and the capability FMPy reads under FMI 2.0's name only
+_INTERFACE = {"modelExchange": re.compile(rb"<ModelExchange\s[^>]*>"), "coSimulation": re.compile(rb"<CoSimulation\s[^>]*>")}
+_DIRECTIONAL3 = re.compile(rb'\sprovidesDirectionalDerivatives\s*=\s*["\'](?:true|1)["\']')
 
 
 def fmi_version(xml: bytes) -> str | None:
@@ -104,7 +107,18 @@ def read_description(folder, name: str, validate: bool, limits):
             raise _rules_broken(name, problems)
     check_values(md, name, limits)
     check_aliases(md, name)
+    if md.fmiVersion.startswith("3"):
+        _directional3(md, xml)
     return md
+
+
+def _directional3(md, xml: bytes) -> None:
+    """FMI 3.0's ``providesDirectionalDerivatives`` (plural) on each interface, which FMPy 0.3 leaves false,
+    as the FMI 2.0 spelling FMPy's attribute has (``providesDirectionalDerivative``)."""
+    for attr, element in _INTERFACE.items():
+        kind, tag = getattr(md, attr, None), element.search(xml)
+        if kind is not None and tag is not None and _DIRECTIONAL3.search(tag.group(0)):
+            kind.providesDirectionalDerivative = True
 
 
 def name_problems(md) -> list[str]:

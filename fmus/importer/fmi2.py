@@ -80,3 +80,6 @@ class Fmi2(Instance):
 
     def get_output_derivatives(self, vr, values, n):
         self.call("GetRealOutputDerivatives", vr, 1, (c_int * 1)(1), values)
+
+    def directional_derivative(self, unknowns, n_unknowns, knowns, n_knowns, seed, n_seed, sensitivity, n_sensitivity):
+        self.call("GetDirectionalDerivative", unknowns, n_unknowns, knowns, n_knowns, seed, sensitivity)

@@ -65,3 +65,10 @@ class Fmi3(Instance):
 
     def get_output_derivatives(self, vr, values, n):
         self.call("GetOutputDerivatives", vr, 1, (c_int32 * 1)(1), values, n)
+
+    def directional_derivative(self, *args):
+        """(unknowns, nUnknowns, knowns, nKnowns, seed, nSeed, sensitivity, nSensitivity)"""
+        self.call("GetDirectionalDerivative", *args)
+
+    def adjoint_derivative(self, *args):
+        self.call("GetAdjointDerivative", *args)

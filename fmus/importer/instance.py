@@ -98,6 +98,11 @@ class Instance:
         self.call("CompletedIntegratorStep", True, byref(enter), byref(term))
         return bool(enter.value), bool(term.value)
 
+    def directional_derivative(self, unknowns, n_unknowns: int, knowns, n_knowns: int, seed, n_seed: int,
+                               sensitivity, n_sensitivity: int) -> None:
+        """``sensitivity = J seed`` (J: d unknowns / d knowns, value references ``unknowns`` and ``knowns``)."""
+        raise NotImplementedError
+
     # -- co-simulation ---------------------------------------------------------------
     def do_step(self, t: float, h: float) -> float | None:
         """One communication step from ``t`` to ``t + h``; None, or, if the FMU ended the simulation

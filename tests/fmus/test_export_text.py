@@ -76,8 +76,10 @@ def _slave(path, version, messages):
 @pytest.mark.parametrize("version", VERSIONS)
 def test_a_constraint_message_is_logged_as_written_not_as_a_format(hostile, version):
     block = FmuBlock(hostile[version], interface="cs", parameters={QNAME: -1.0})
-    with pytest.raises(FmuError):
+    with pytest.raises(FmuError):  # at the end of the initialization: with inputs, once its outputs are read
         block.start(0.0)
+        block.compute_outputs(0.0, None, None)
+    assert block.fmu is None  # freed at once, not terminated after its error (a crash once, at garbage collection)
     text = f"{QNAME} > 0"  # sympy's text of the condition
     wanted = f"model 'hostile': parameters violate {text} ({QNAME}=-1): {HOSTILE}"
     assert any(wanted in line for line in block.log), list(block.log)
