@@ -41,9 +41,10 @@ def _places(ports, size, skip=()) -> tuple[list, list, int, list]:
     return vrs, places, at, skipped
 
 
-def fmu_jacobians(blk, t: float, x, u) -> tuple | None:
+def fmu_jacobians(blk, t: float, x, u, adjoint: bool | None = None) -> tuple | None:
     """``(dfdx, dfdu, dgdx, dgdu, how)`` of the model-exchange :class:`~.block.FmuBlock` ``blk`` at
-    ``(t, x, u)``, or None (see the module docstring)."""
+    ``(t, x, u)``, or None (see the module docstring). ``adjoint``: None chooses (see there), True or False
+    asks for the adjoint or the directional derivatives."""
     kind = blk.kind
     if blk.interface != "me" or not getattr(kind, "providesDirectionalDerivative", False) or blk.observed_names:
         return None
@@ -65,7 +66,8 @@ def fmu_jacobians(blk, t: float, x, u) -> tuple | None:
             J[n + place, first[vr] + k] = 1.0
     fmi = blk._fmi
     k_ref, u_ref = (c_uint * len(knowns))(*knowns), (c_uint * len(unknowns))(*unknowns)
-    adjoint = getattr(kind, "providesAdjointDerivatives", False) and blk.version == "3" and len(rows) < len(cols)
+    if adjoint is None:
+        adjoint = getattr(kind, "providesAdjointDerivatives", False) and blk.version == "3" and len(rows) < len(cols)
     n_in, n_out = (len(rows), len(cols)) if adjoint else (len(cols), len(rows))
     if not knowns or not unknowns:
         n_in = 0  # nothing to ask

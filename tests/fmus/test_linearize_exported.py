@@ -43,3 +43,23 @@ def test_the_exported_plant_linearizes_as_the_native_one(tmp_path, version):
     for got, want in zip((sys.A, sys.B, sys.C, sys.D), (native.A, native.B, native.C, native.D)):
         np.testing.assert_allclose(got, want, rtol=0, atol=1e-8)
     assert np.abs(native.A).max() > 0.1  # not a trivial point
+
+
+def test_adjoint_and_directional_derivatives_agree(zoo):
+    """FMI 3.0's adjoint derivatives (one call per row) give the Jacobian the directional ones give (one call
+    per column): the zoo's Oscillator offers both, d der/d (x, v, u) and d (y, w)/d (x, v, u) exact."""
+    from fmus.importer.jacobians import fmu_jacobians
+
+    blk = FmuBlock(zoo[("Oscillator", "3.0")], interface="me")
+    blk.start(0.0)
+    try:
+        point = (0.3, [0.4, -0.7], ([0.25],))
+        by_rows, by_columns = fmu_jacobians(blk, *point, adjoint=True), fmu_jacobians(blk, *point, adjoint=False)
+    finally:
+        blk.stop()
+    assert by_rows[4].endswith("(fmi3GetAdjointDerivative)") and by_columns[4].endswith("Directional" "Derivative)")
+    k, c, d = 4.0, 0.5, 1.0  # its start values
+    np.testing.assert_array_equal(by_columns[0], [[0.0, 1.0], [-k, -c]])
+    np.testing.assert_array_equal(by_columns[3], [[d], [0.0]])
+    for a, b in zip(by_rows[:4], by_columns[:4]):
+        np.testing.assert_array_equal(a, b)
