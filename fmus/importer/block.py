@@ -19,17 +19,12 @@ inside ``fmi3DoStep``), no early return (``earlyReturnAllowed = false``) and no
 intermediate update (no callback); an FMU that returns early all the same is
 refused with a one-line :class:`FmuError`.
 
-* **Co-simulation** (``interface="cs"``): a co-simulation block whose sample time
-  is the communication step; the master calls :meth:`do_step` at each
-  communication point with the inputs held (or extrapolated, see
-  :meth:`do_step`). Where the FMU can get and set its state,
-  :meth:`get_state`/:meth:`set_state` let the master roll a step back.
-* **Model exchange** (``interface="me"``): a continuous block whose states are
-  the FMU's continuous states, integrated by the master's solver with the rest
-  of the diagram; a *hybrid* block too: it reports time events, event
-  indicators and step events, and :meth:`handle_event` runs the event iteration
-  of the standard (FMI 2.0 ``fmi2NewDiscreteStates``, FMI 3.0
-  ``fmi3UpdateDiscreteStates``).
+``FmuBlock(...)`` makes the part of the interface it runs: :class:`~.co_simulation.CoSimulationFmu`
+(``interface="cs"``: a co-simulation block stepped by ``do_step``, rolled back where the FMU can get and
+set its state) or :class:`~.model_exchange.ModelExchangeFmu` (``interface="me"``: a continuous, hybrid
+block whose states the master integrates, with the standard's events), both subclasses of this class,
+which holds what they share: the variables and ports, values and their types, the instance's life, its
+errors, the end of the simulation, FMU states, the checks.
 
 An FMU with inputs stays in initialization mode after :meth:`start` until the
 inputs at t0 are known, so that what it calculates from them (a state whose start
@@ -71,7 +66,6 @@ from __future__ import annotations
 
 import difflib
 import math
-from ctypes import c_double, c_uint
 from math import inf
 
 from blocks.core import Block, BlockError, ParameterError, Port, TerminateSimulation
@@ -84,8 +78,7 @@ from .binding import STATUS, load, release
 from .fmi2 import Fmi2
 from .fmi3 import Fmi3
 from .checks import fmu_checks, input_ranges
-from .jacobians import fmu_jacobians
-from .variables import FLOATS, Group, declared_unit, number, port_type, size, vector_ports
+from .variables import Group, declared_unit, number, port_type, size as variable_size, vector_ports
 
 __all__ = ["FmuBlock", "FmuError"]
 
@@ -126,8 +119,14 @@ class FmuBlock(Block):
     ``path`` may also be an FMU already read by :func:`~.archive.open_fmu` (the block then owns it).
     """
 
-    accepts_input_slopes = True  # do_step takes slopes (blocks.core's co-simulation protocol)
     needs_start = True  # an instance exists from start() to stop() only
+    #: the part of each interface, by its name: {"me": ModelExchangeFmu, "cs": CoSimulationFmu}
+    _kinds: dict[str, type] = {}
+
+    def __init_subclass__(cls, interface: str | None = None, **kw):
+        super().__init_subclass__(**kw)
+        if interface is not None:
+            FmuBlock._kinds[interface] = cls
 
     def __init__(self, path, interface: str = "auto", parameters: dict | None = None,
                  start: dict | None = None, step_size: float | None = None, tolerance: float | None = None,
@@ -176,6 +175,7 @@ class FmuBlock(Block):
                            f"{'co-simulation' if interface == 'cs' else 'model exchange'} (event mode, clock "
                            "activation) is not supported")
         self.interface = interface
+        self.__class__ = FmuBlock._kinds[interface]  # its part: model_exchange.py or co_simulation.py
         self.kind = md.coSimulation if interface == "cs" else md.modelExchange
         check_binary(self.path, md, self.kind.modelIdentifier)
         self.instance_name = instance_name
@@ -198,17 +198,11 @@ class FmuBlock(Block):
             self.set_start(name, value)
         self.fmu, self.log, self._in_init, self._failed = None, [], False, False
         self._t_stop, self._stop_message = inf, None  # where the FMU ended the simulation (see the module)
-        if interface == "cs":
-            step = step_size if step_size is not None else (
-                md.defaultExperiment.stepSize if md.defaultExperiment and md.defaultExperiment.stepSize else None)
-            if step is not None and not float(step) > 0:
-                raise BlockError(f"FmuBlock {self.path.name!r}: step_size = {step!r} must be > 0")
-            self.sample_time = None if step is None else float(step)  # None: the master's dt
-            self.cosim = True
-        else:
-            self.hybrid = True
-            self.needs_completed_step = bool(md.modelExchange.needsCompletedIntegratorStep)
-            self.n_states, self.n_events = self._fmi_class.counts(md, self.size)
+        self._declare_interface(md, step_size)
+
+    def _declare_interface(self, md, step_size) -> None:
+        """What the interface's part declares (sample time, or states and events)."""
+        raise NotImplementedError
 
     # -- declaration -----------------------------------------------------------------
     def _ports(self, vectors: bool, observe):
@@ -274,7 +268,7 @@ class FmuBlock(Block):
 
     def size(self, var) -> int:
         """How many values the variable ``var`` holds (FMI 3.0 arrays, structural parameters included)."""
-        return size(var, self.structural)
+        return variable_size(var, self.structural)
 
     def set_parameter(self, name: str, value) -> None:
         """Set a parameter before the FMU starts; min/max checked. Structural parameters (array
@@ -370,20 +364,6 @@ class FmuBlock(Block):
         self._in_init = bool(self._in)  # until the inputs at t0 are set (_leave_init)
         if not self._in_init:
             fmi.exit_initialization_mode()
-        if self.interface == "me":
-            self._me_buffers()
-            self._forget_point()
-            self._d_set = None
-            self.next_time = None
-            if self._in:  # in initialization mode until the master sets the inputs at t0 (handle_event)
-                self._x0 = self._get_states()
-                self._t_set, self._x_set, self.needs_initial_event = t0, list(self._x0), True
-                return
-            self._event_iteration()
-            if self._t_stop != inf:  # at the start: the run cannot begin
-                raise TerminateSimulation(self._stop_message)
-            fmi.enter_continuous_time_mode()
-            self._x0 = self._get_states()
 
     def _leave_init(self) -> None:
         """``ExitInitializationMode``, once the inputs at t0 are set (an FMU with inputs waits in
@@ -440,13 +420,6 @@ class FmuBlock(Block):
             raise ParameterError(f"FMU {self.path.name!r}: {var.name} holds {n} value{'s' * (n != 1)} "
                                  f"(its dimensions), got {len(flat)}")
         return flat
-
-    def _me_buffers(self):
-        n, m = self.n_states, self.n_events
-        self._x = (c_double * max(n, 1))()
-        self._dx = (c_double * max(n, 1))()
-        self._z = (c_double * max(m, 1))()
-        self._f_time, self._f_setx, self._f_dx, self._f_z = self._fmi.continuous_time_functions()
 
     def stop(self) -> None:
         """Terminate and free the instance (the unpacked files stay, for the next start)."""
@@ -529,49 +502,6 @@ class FmuBlock(Block):
                 i += size
         return tuple(out)
 
-    def initial_state(self):
-        if self.interface != "me":
-            return []
-        if self.fmu is None:
-            raise BlockError(f"{self.describe()}: the FMU's initial state is known once it starts")
-        return list(self._x0)
-
-    def _get_states(self):
-        if not self.n_states:
-            return []
-        self._fmi.get_continuous_states(self._x, self.n_states)
-        return list(self._x)
-
-    def _set_point(self, t, x, u):
-        """Time, continuous states and inputs of a model-exchange FMU (each set only if changed; the
-        derivatives computed at the point before are then stale). Once the FMU ended the simulation,
-        :meth:`_frozen_point` stands in for this method."""
-        if self.needs_initial_event and (t != self._t_set or (self.n_states and list(x) != self._x_set)):
-            self._initial_event(None)  # leaving t0 (a user's call): with the inputs last set
-            if self._t_stop != inf:
-                return self._stopped_at(t)
-        if t != self._t_set:
-            self.t = self._t_set = t
-            self._dx_fresh = False
-            self._check(self._f_time(self.c, t), "SetTime")
-        if self.n_states:
-            x = list(x)
-            if x != self._x_set:
-                self._x_set = x
-                self._dx_fresh = False
-                self._x[:self.n_states] = x
-                self._check(self._f_setx(self.c, self._x, self.n_states), "SetContinuousStates")
-        if u is not None and self._in_continuous:
-            u = [None if ui is None else list(ui) for ui in u]
-            if u != self._u_set:
-                self._u_set = None if None in u else u
-                self._dx_fresh = False
-                self._set_inputs(u, self._in_continuous)
-
-    def _forget_point(self):
-        """After an event or a state read the FMU's own values may differ from the last ones set."""
-        self._t_set, self._x_set, self._u_set, self._dx_fresh = None, None, None, False
-
     # -- the end of the simulation (terminateSimulation) -----------------------------------
     def _freeze(self, t: float, message: str) -> None:
         """The FMU ended the simulation; its values are valid at ``t``: from now on nothing is set
@@ -595,132 +525,21 @@ class FmuBlock(Block):
         if abs(t - self._t_stop) > 1e-9 * max(1.0, abs(t)):
             raise TerminateSimulation(self._stop_message)
 
-    @property
-    def has_events(self) -> bool:
-        """Once started: indicators, step or time events, or discrete inputs (set at events)."""
-        return bool(super().has_events or self._in_discrete)
-
-    # -- the block contract -----------------------------------------------------------
-    def compute_outputs(self, t, x, u):
-        """The outputs at ``t``: (ME) after the time, states and inputs are set and the derivatives computed
-        there (see the module docstring); (CS) the inputs set first where they are given."""
-        if self.interface == "me":
-            self._set_point(t, x, u)
-            if not self._dx_fresh and self.n_states and self._t_stop == inf and not self._in_init:
-                self._check(self._f_dx(self.c, self._dx, self.n_states), "GetDerivatives")
-                self._dx_fresh = True
-        elif self._t_stop != inf:
-            self._stopped_at(t)
-        else:
-            if u is not None and self._in:
-                self.t = t
-                self._set_inputs(u)
-            self._leave_init()  # co-simulation: its outputs are read once initialized
-        return self._get_outputs()
-
-    def derivatives(self, t, x, u):
-        """dx/dt at ``(t, x, u)`` (zero where the FMU ended the simulation: it goes no further). Still in
-        initialization mode, it ends there with the inputs ``u`` (FMI 2.0 has no ``GetDerivatives`` in it); the
-        initial event iteration still waits for :meth:`handle_event`."""
-        if self._in_init:
-            self._set_all_inputs(u)
-            self._leave_init()
-        self._set_point(t, x, u)
-        if not self._dx_fresh:  # GetDerivatives at the point set, unless called there already
-            if self._t_stop != inf:
-                return [0.0] * self.n_states
-            self._check(self._f_dx(self.c, self._dx, self.n_states), "GetDerivatives")
-            self._dx_fresh = True
-        return list(self._dx[: self.n_states])
-
-    def own_checks(self) -> list:
-        """What :func:`blocks.testing.check_block` checks of an FMU beyond every block's contract
-        (:mod:`.checks`: derivative links, directional derivatives, FMU state, a run alone)."""
-        return fmu_checks(self)
-
-    def input_ranges(self) -> dict:
-        """Where :func:`~blocks.testing.check_block` draws the inputs: [-1, 1] within each variable's
-        min/max; a String or Binary input keeps its start value."""
-        return input_ranges(self)
-
-    def jacobians(self, t, x, u):
-        """``(dfdx, dfdu, dgdx, dgdu, how)`` at ``(t, x, u)`` from the FMU's directional (or adjoint)
-        derivatives; None where it offers none (the analyses then take differences): :mod:`.jacobians`."""
-        return fmu_jacobians(self, t, x, u)
-
-    def do_step(self, t, h, u, slopes=None):
-        """One communication step from ``t`` to ``t + h``.
-
-        ``slopes`` (one per input port, or ``None``): first derivatives of the inputs
-        over the step, given to the FMU with ``SetRealInputDerivatives`` if it can
-        interpolate its inputs; otherwise the inputs are held at their mid-step value
-        ``u + slope h / 2``, which integrates a linear input exactly.
-        """
-        if self._t_stop != inf:  # it ended the simulation: it goes no further
-            raise TerminateSimulation(self._stop_message)
-        self.t = t
-        if self._in:
-            if slopes is not None and not self.can_interpolate_inputs:
-                u = tuple(ui if si is None else [a + 0.5 * h * b for a, b in zip(ui, si)]
-                          for ui, si in zip(u, slopes))
-            self._set_inputs(u)
-            self._leave_init()
-            if slopes is not None and self.can_interpolate_inputs:
-                self._set_input_derivatives(slopes)
-        ended = self._fmi.do_step(t, h)
-        if ended is not None:  # its outputs at `ended` are read yet; the next step or later time ends the run
-            self._freeze(ended, self._terminate_message(f"in the step from t = {t:g} s, at t = {ended:g} s"))
-            self.t = ended
-            return
-        self.t = t + h
-
     def _terminate_message(self, where: str) -> str:
         return (f"FMU {self.fmu.instanceName!r} ended the simulation {where} (terminateSimulation); "
                 f"FMU log: {'; '.join(list(self.log)[-10:]) or 'none'}")
 
-    # -- input/output derivatives (co-simulation) ------------------------------------
-    @property
-    def can_interpolate_inputs(self) -> bool:
-        return self.interface == "cs" and bool(getattr(self.kind, "canInterpolateInputs", False)) \
-            and self._fmi_class.input_derivatives
+    # -- checks (blocks.testing.check_block) ---------------------------------------------
+    def own_checks(self) -> list:
+        """What :func:`blocks.testing.check_block` checks of an FMU beyond every block's contract
+        (:mod:`.checks`: hidden dependencies, derivative links, directional derivatives, FMU state, a run
+        alone)."""
+        return fmu_checks(self)
 
-    @property
-    def output_derivative_order(self) -> int:
-        return int(getattr(self.kind, "maxOutputDerivativeOrder", 0) or 0) if self.interface == "cs" else 0
-
-    @property
-    def can_vary_step(self) -> bool:
-        """The FMU's ``canHandleVariableCommunicationStepSize`` (co-simulation; FMI 2.0 and 3.0)."""
-        return self.interface == "cs" and bool(getattr(self.kind, "canHandleVariableCommunicationStepSize", False))
-
-    def _set_input_derivatives(self, slopes):
-        vrs, ders = [], []
-        for (_, vs), s in zip(self.in_ports, slopes):
-            if s is not None:
-                for j, var in enumerate(vs):
-                    if var.type in FLOATS and not var.dimensions:
-                        vrs.append(var.valueReference)
-                        ders.append(float(s[j]))
-        if vrs:
-            self._fmi.set_input_derivatives(vrs, ders)
-
-    def output_derivatives(self, port: str) -> list:
-        """First time derivatives of an output port of a co-simulation FMU (``maxOutputDerivativeOrder``
-        >= 1); zero for its integer and Boolean elements, which are piecewise constant."""
-        if self.output_derivative_order < 1:
-            raise FmuError(f"FMU {self.path.name!r} does not provide output derivatives "
-                           "(maxOutputDerivativeOrder = 0)")
-        self._leave_init()
-        out = []
-        for var in dict(self.out_ports)[port]:
-            n = self.size(var)
-            if var.type not in FLOATS:
-                out.extend([0.0] * n)
-                continue
-            values, vr = (c_double * n)(), (c_uint * 1)(var.valueReference)
-            self._fmi.get_output_derivatives(vr, values, n)
-            out.extend(values)
-        return out
+    def input_ranges(self) -> dict:
+        """Where :func:`~blocks.testing.check_block` draws the inputs: [-1, 1] within each variable's
+        min/max and its type's range, an Enumeration among its items, fresh texts and bytes."""
+        return input_ranges(self)
 
     # -- rolling back (FMU state) -----------------------------------------------------
     @property
@@ -748,93 +567,11 @@ class FmuBlock(Block):
         if self.fmu is not None:
             self._fmi.free_fmu_state(snapshot[0])
 
-    # -- events (model exchange) -------------------------------------------------------
-    def next_event_time(self) -> float | None:
-        """The FMU's next time event, if it announced one."""
-        return self.next_time
 
-    def event_indicators(self, t, x, u):
-        """The FMU's event indicators at ``(t, x, u)`` (their last values where it ended the simulation)."""
-        self._set_point(t, x, u)
-        if not self.n_events:
-            return []
-        if self._t_stop == inf:
-            self._check(self._f_z(self.c, self._z, self.n_events), "GetEventIndicators")
-        return list(self._z[: self.n_events])
 
-    def completed_step(self, t, x, u) -> bool:
-        """``CompletedIntegratorStep`` at an accepted step's end; True if the FMU asks for an event. Where it
-        ends the simulation instead, its values at ``t`` are those of the step's end."""
-        self._set_point(t, x, u)
-        if self._t_stop != inf:
-            return False
-        enter, term = self._fmi.completed_integrator_step()
-        if term:
-            self._freeze(t, self._terminate_message(f"at t = {t:g} s"))
-            return False
-        return enter
 
-    def input_event(self, u) -> bool:
-        """True if a discrete input differs from the value the FMU has: it is set at an event."""
-        return bool(self._in_discrete) and self._discrete_values(u) != self._d_set
 
-    def _discrete_values(self, u):
-        return [[u[p][j] for j in range(o, o + n)] for g in self._in_discrete for p, o, n in g.entries]
 
-    def handle_event(self, t, x, u):
-        """Event mode at ``t``: discrete inputs set, the event iteration; returns the continuous states after it.
-        Where the event iteration ends the simulation, the FMU stays in event mode, read there."""
-        self._set_point(t, x, u)
-        if self._t_stop != inf:
-            return list(x)
-        if self.needs_initial_event:
-            return self._initial_event(u)
-        self._fmi.enter_event_mode()
-        if self._in_discrete and u is not None:
-            self._d_set = self._discrete_values(u)
-            self._set_inputs(u, self._in_discrete)
-        changed = self._event_iteration()
-        if self._t_stop != inf:
-            return list(x)
-        self._fmi.enter_continuous_time_mode()
-        self._forget_point()
-        return self._get_states() if changed or x is None else list(x)
 
-    def _initial_event(self, u):
-        """The end of the initialization and the initial event iteration: the inputs ``u`` set in
-        initialization mode (all of them; None: those set already), ``ExitInitializationMode``, the event
-        iteration; the states after it."""
-        self.needs_initial_event = False
-        self._set_all_inputs(u)
-        self._leave_init()
-        self._event_iteration()
-        if self._t_stop != inf:
-            return list(self._x0)
-        self._fmi.enter_continuous_time_mode()
-        self._forget_point()
-        self._x0 = self._get_states()  # the initial state, once initialized
-        return list(self._x0)
 
-    def _set_all_inputs(self, u) -> None:
-        """Every input of ``u``, discrete ones too (initialization and event mode take them); None: nothing."""
-        if u is not None:
-            self._d_set = self._discrete_values(u) if self._in_discrete else None
-            self._set_inputs(u)
 
-    def _event_iteration(self) -> bool:
-        """New discrete states until the FMU needs no more; records the next time event. Where the FMU ends
-        the simulation, it is frozen at the event's time (:meth:`_freeze`)."""
-        changed, fmu = False, self.fmu
-        for _ in range(1000):
-            again, term, states_changed, defined, nxt = self._fmi.update_discrete_states()
-            changed |= states_changed
-            if term:
-                self._freeze(self.t, self._terminate_message(f"at t = {self.t:g} s"))
-                return changed
-            if not again:
-                break
-        else:
-            raise FmuError(f"FMU {fmu.instanceName!r}: the event iteration at t = {self.t:g} s did not "
-                           "converge in 1000 iterations")
-        self.next_time = float(nxt) if defined else None
-        return changed

@@ -91,7 +91,7 @@ def test_an_event_iteration_that_does_not_settle_is_refused_naming_the_fmu(zoo, 
     """1001 passes asked: past the importer's limit of 1000 the run stops with the FMU and time named."""
     from diagrams import SimulationError
     blk = FmuBlock(zoo[("Steps", version)], interface="me", parameters={"n_passes": 1001})
-    with pytest.raises(SimulationError, match=r"block 'fmu' \(FmuBlock\) raised FmuError: FMU 'fmu': the event "
+    with pytest.raises(SimulationError, match=r"block 'fmu' \(ModelExchangeFmu\) raised FmuError: FMU 'fmu': the event "
                                               r"iteration at t = 0 s did not converge in 1000 iterations"):
         _run(blk, 0.5)
     ok = FmuBlock(zoo[("Steps", version)], interface="me", parameters={"n_passes": 1000})
