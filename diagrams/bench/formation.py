@@ -50,11 +50,11 @@ def numpy_loop(n, T, dt=1e-3, seed=0):
     from scipy.sparse.linalg import splu
 
 
-    from blocks.robots import dynamics as dyn
     from blocks.operators.fractional import fractional_operator
+    from blocks.robots.parameters import RobotParameters
 
     g, f, z0 = _setup(n, seed)
-    p = dyn.RobotParameters()
+    p = RobotParameters()
     A = sp.csr_matrix(g.adjacency)
     b = np.asarray(g.pinning, float)
     db = np.asarray(g.adjacency.sum(axis=1), float) + b

@@ -67,7 +67,7 @@ import sympy as sp
 from ...core import BlockError, Parameter, Port, as_vector, check_parameter
 from ...operators.fractional import SOERealization
 from ...operators.fuzzy import FuzzyGainScheduler
-from ...robots.dynamics import RobotParameters
+from ...robots.parameters import RobotParameters
 from ...symbolic import Constraint, Input, Output, State, SymbolicBlock, SymbolicParameter, SymbolicPlant
 from ...units import ACCELERATION, TORQUE, VELOCITY
 

@@ -16,7 +16,7 @@ to :data:`~.equations.SYMBOLIC_MAX_ROBOTS` robots the copies are written out (ea
 the scalar Python path), above it they are evaluated as one loop over the robots (a C ``for``
 loop over one robot's statements; numpy arrays of the robots in Python), so a C text does not grow
 with N. ``tests/blocks/thesis/test_ch3_equations.py`` ties both ways to each other and to the
-hand-written physics of :mod:`blocks.robots.dynamics`.
+hand-written physics of the test oracle ``tests/blocks/robots/dynamics_oracle.py``.
 The uncertainty ``Delta = [D_x, D_y, D_theta]`` of (3.2) enters the physical model
 (``DynamicRobots.Delta``), uniformly distributed on [-0.025, 0.025] as section 3.4 states;
 through (3.10) it is a much larger ``delta`` on (3.9); :class:`DoubleIntegrators` takes
@@ -31,7 +31,7 @@ import numpy as np
 import sympy as sp
 
 from ...core import Port, check_parameter
-from ...robots.dynamics import RobotParameters
+from ...robots.parameters import RobotParameters
 from ...robots.models import dynamic_robot
 from ...symbolic import Input, Output, State, SymbolicBlock, SymbolicPlant
 from ...symbolic.derivation_cache import kept

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from blocks import BlockError, Constant, UniformNoise
-from blocks.robots.dynamics import RobotParameters
+from blocks.robots.parameters import RobotParameters
 from blocks.thesis.ch3 import (CONTROLLERS, DoubleIntegrators, DynamicRobots, FormationController,
                                InputTransformation, Leader)
 from blocks.thesis.ch3.signals import network_signal

@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from blocks import BlockError
-from blocks.robots.dynamics import RobotParameters
+from blocks.robots.parameters import RobotParameters
 from blocks.robots.models import differential_drive, dynamic_robot, unicycle
 from blocks.robots.unicycle import Unicycle
 from blocks.thesis.ch2.sliding import nominal_H

@@ -41,7 +41,7 @@ def test_transformation_block_alone_inverts_the_model():
     tau = np.asarray(tf.compute_outputs(0, None, (u, body))[0])
     dx = np.asarray(rob.derivatives(0, x, (tau, np.zeros(3 * N))))
     # head acceleration from (3.6): d/dt (H U) = H dU/dt + sigma
-    from blocks.robots import dynamics as dyn
+    from tests.blocks.robots import dynamics_oracle as dyn
     th, nu, w = body[:N], body[N:2 * N], body[2 * N:]
     acc = dyn.acceleration_from_torques(tau.reshape(N, 2), th, nu, w, dyn.RobotParameters())
     np.testing.assert_allclose(acc.ravel(), u, atol=1e-12)

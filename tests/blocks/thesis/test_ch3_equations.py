@@ -1,13 +1,13 @@
 """Chapter 3's robot blocks written as equations, each one robot's model replicated: written out
 (N <= SYMBOLIC_MAX_ROBOTS) and evaluated as a loop over the robots (above), both against the
-hand-written physics of :mod:`blocks.robots.dynamics` and against each other, at random states
+hand-written physics of :mod:`tests.blocks.robots.dynamics_oracle` and against each other, at random states
 and inputs; closed forms; exact Jacobians against central differences."""
 
 import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from blocks.robots.dynamics import (RobotParameters, acceleration_from_torques, head_velocity,
+from tests.blocks.robots.dynamics_oracle import (RobotParameters, acceleration_from_torques, head_velocity,
                                     torques_from_acceleration)
 from blocks.testing import check_block
 from blocks.thesis.ch3 import equations

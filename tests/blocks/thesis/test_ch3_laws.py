@@ -8,7 +8,7 @@ from scipy.integrate import solve_ivp
 
 from blocks.thesis.ch3 import laws as cl
 
-from blocks.robots import dynamics as dyn
+from tests.blocks.robots import dynamics_oracle as dyn
 from blocks.thesis.ch3.topology import CommunicationGraph, chain, figure_3_1, random_spanning_tree, star
 
 P = dyn.RobotParameters()

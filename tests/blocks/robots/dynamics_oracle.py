@@ -1,60 +1,18 @@
-"""The chapter 3 robot, vectorised in numpy: (3.1)-(3.10) for any leading axes.
-
-A hand-written fast copy of :func:`blocks.robots.models.dynamic_robot` (the sympy
-model, the one source of the physics), for the formation blocks of chapter 3 that
-hold N robots in one block; ``tests/blocks/robots/test_dynamics.py`` ties the two
-together at random states and inputs. :class:`RobotParameters` is the one numeric
-parameter set of a differential-drive robot (chapter 2's as well, with its own values)
-and the one place its physical check ``I - m d^2 > 0`` is made in numpy.
-"""
+"""A test oracle: the chapter 3 robot hand-written in numpy, (3.1)-(3.10) for any leading axes, against
+which the sympy model (:func:`blocks.robots.models.dynamic_robot`, the one source of the physics) and the
+formation blocks of chapter 3 are tested at random states and inputs. Not part of the library: the
+library's robots are the sympy models."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
-from ..checks import format_value as _fmt, last_axis_pair as _last2
+from blocks.checks import last_axis_pair as _last2
+from blocks.robots.parameters import RobotParameters
 
 __all__ = ["RobotParameters", "kinematic_matrix", "dynamic_matrices", "head_jacobian", "head_velocity",
            "body_velocity", "drift_acceleration", "input_gain", "torques_from_acceleration",
            "acceleration_from_torques", "equivalent_disturbance", "double_integrator_derivative"]
-
-
-@dataclass(frozen=True)
-class RobotParameters:
-    """Parameters of a differential-drive robot (2.3)/(3.2); defaults are section 3.4's values.
-
-    ``d`` head offset [m], ``R`` half width [m], ``r`` wheel radius [m],
-    ``m`` mass [kg], ``I`` inertia [kg m^2] (printed ``1.7^{-4}``: 1.7e-4).
-    """
-
-    d: float = 0.04
-    R: float = 0.0265
-    r: float = 0.02
-    m: float = 0.032
-    I: float = 1.7e-4
-
-    def __post_init__(self) -> None:
-        for name in ("d", "R", "r", "m", "I"):
-            v = getattr(self, name)
-            if not (np.isfinite(v) and v > 0):
-                raise ValueError(f"RobotParameters.{name} must be finite and > 0, got {_fmt(v)}")
-        if self.I - self.m * self.d**2 <= 0:
-            raise ValueError(
-                f"RobotParameters: I - m d^2 = {_fmt(self.I - self.m * self.d**2)} must be > 0 "
-                f"(I = {_fmt(self.I)}, m = {_fmt(self.m)}, d = {_fmt(self.d)}); M(q) is singular otherwise"
-            )
-
-    @property
-    def reduced_inertia(self) -> float:
-        """``I - m d^2``, the (2,2) entry of ``Mbar = diag(m, I - m d^2)`` (3.3)."""
-        return self.I - self.m * self.d**2
-
-    def input_matrix(self) -> list[list[float]]:
-        """``Hbar = Mbar^{-1} Bbar`` (2.5)/(3.3) as nested lists: ``dU/dt = Hbar tau`` for the nominal robot."""
-        m, r, R, mb2 = self.m, self.r, self.R, self.reduced_inertia
-        return [[1.0 / (m * r), 1.0 / (m * r)], [R / (mb2 * r), -R / (mb2 * r)]]
 
 
 def kinematic_matrix(theta, d: float) -> np.ndarray:
