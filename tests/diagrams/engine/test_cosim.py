@@ -71,10 +71,11 @@ def _run(blk, **kw):
     return simulate(d, 0.5, H, **kw)
 
 
-def test_the_protocol_defaults_to_nothing_and_an_fmu_block_declares_input_slopes():
+def test_the_protocol_defaults_to_nothing_and_a_cosimulation_fmu_declares_input_slopes():
     assert (Block.accepts_input_slopes, Block.can_roll_back, Block.output_derivative_order) == (False, False, 0)
-    fmus = pytest.importorskip("fmus")
-    assert fmus.FmuBlock.accepts_input_slopes is True
+    importer = pytest.importorskip("fmus.importer")
+    assert importer.CoSimulationFmu.accepts_input_slopes is True  # the co-simulation part takes them
+    assert importer.ModelExchangeFmu.accepts_input_slopes is False
 
 
 def test_a_block_declaring_input_slopes_gets_them_with_linear_extrapolation():
