@@ -7,7 +7,6 @@ from pathlib import Path
 import numpy as np
 
 from .line_thinning import thin_lines
-from .measured_once import measured_once
 
 __all__ = ["figure", "plot_signals", "draw_robot", "save", "plot_loop"]
 
@@ -86,13 +85,11 @@ def save(fig, path, dpi: int = 110) -> Path:
     does, if the legend fits), as they then do not change it; their place, searched once (at the
     PNG's dpi, where the drawing would search it again), is kept for the drawing. The PNG has the
     pixels ``tight_layout(); savefig(path, dpi=dpi)`` writes, long time series drawn from their M4
-    samples (:mod:`.line_thinning`: the same pixels, a third of the drawing time); ticks and text
-    layouts are computed once per state (:mod:`.measured_once`), the PNG compressed at zlib's
-    fastest level."""
+    samples (:mod:`.line_thinning`: the same pixels, a third of the drawing time), the PNG compressed
+    at zlib's fastest level."""
     path = Path(path)
     thin_lines(fig, dpi)
-    with measured_once(fig):
-        _lay_out_and_write(fig, path, dpi)
+    _lay_out_and_write(fig, path, dpi)
     if fig.canvas.manager is not None:  # a pyplot figure: pyplot lets it go
         import matplotlib.pyplot as plt
 
