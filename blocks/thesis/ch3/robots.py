@@ -15,7 +15,7 @@ R, r, d); :func:`one_input_transformation` derives (3.8) from the same model (th
 to :data:`~.equations.SYMBOLIC_MAX_ROBOTS` robots the copies are written out (each its own C,
 the scalar Python path), above it they are evaluated as one loop over the robots (a C ``for``
 loop over one robot's statements; numpy arrays of the robots in Python), so a C text does not grow
-with N. ``tests/blocks/thesis/test_ch3_equations.py`` ties both ways to each other and to the
+with N. ``tests/blocks/thesis/ch3/test_ch3_equations.py`` ties both ways to each other and to the
 hand-written physics of the test oracle ``tests/blocks/robots/dynamics_oracle.py``.
 The uncertainty ``Delta = [D_x, D_y, D_theta]`` of (3.2) enters the physical model
 (``DynamicRobots.Delta``), uniformly distributed on [-0.025, 0.025] as section 3.4 states;

@@ -21,7 +21,7 @@ from blocks.untrusted.scratch import PREFIX
 from fmus import FmuBlock, FmuError
 from tests.hostile_archives import tree
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 
 
 def test_the_folder_goes_with_close_and_with_the_block(fmu, tmp):

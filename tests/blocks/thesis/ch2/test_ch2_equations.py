@@ -14,7 +14,7 @@ from blocks.testing import check_block
 from blocks.thesis.ch2.disturbances import ParametricUncertainty, SinusoidalTorque
 from blocks.thesis.ch2.formation import FormationError
 from blocks.thesis.ch2.sliding import IntegralSlidingTorque, _half_table, nominal_H, torque_law
-from tests.blocks.thesis import ch2_handwritten as old
+from tests.blocks.thesis.ch2 import ch2_handwritten as old
 
 finite = st.floats(-3.0, 3.0, allow_nan=False)
 

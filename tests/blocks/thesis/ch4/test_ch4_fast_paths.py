@@ -12,7 +12,7 @@ from blocks.thesis.ch4.dsm import reference_sliding_trajectory
 from blocks.thesis.ch4.error_model import desired_motion, formation_error
 from blocks.thesis.ch4.parameters import THESIS_GAINS as G, check_vector, vector_floats
 
-from tests.blocks.thesis import ch4_array_versions as old
+from tests.blocks.thesis.ch4 import ch4_array_versions as old
 
 RNG = np.random.default_rng(20261221)
 

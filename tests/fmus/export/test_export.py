@@ -29,7 +29,7 @@ from blocks.robots.models import differential_drive, dynamic_robot, unicycle
 from blocks.symbolic import State, SymbolicPlant
 from fmus.export import FMUBuildError, build, export_fmu, fmu_files, identity
 
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[3]
 VERSIONS = ("2.0", "3.0")
 H = 0.01  # communication step = internal RK4 step
 
