@@ -56,6 +56,15 @@ class FastProductRule(FractionalOperator):
             self._q0 = e * psi0
             self._rl = special.rgamma(1 - a) * h ** -a
 
+    def step_coefficients(self) -> tuple:
+        """``(w, e^-z, q0, local)`` of the recursion above (derivatives, alpha > 0: ``q0 = e^-z psi0``,
+        ``local = h^-alpha / Gamma(2 - alpha)``; integrals: ``q0 = e^-z h (psi0 - psi1)``, ``local =
+        h^beta / Gamma(beta + 2)``), for a model that writes the same step as equations (chapter 3's
+        controller); None for alpha = 0."""
+        if self.kernel is None:
+            return None
+        return self._w, self._e, self._q0, self._loc
+
     def realization(self) -> SOERealization:
         """The continuous-time system with the same kernel (t_min = h)."""
         return SOERealization(self.alpha, self.h, self.t_max, self.tol)

@@ -160,15 +160,17 @@ class FormationController(SymbolicBlock):
         self.model = None
         if wants_equations(N) and (law != "ADFOFTSMC" or self._soe_model()):
             ports = (list(self.inputs), list(self.outputs))
-            n_exp = len(self._dop._w) if law == "ADFOFTSMC" else 0
+            step = self._dop.step_coefficients() if law == "ADFOFTSMC" else None
+            n_exp = len(step[0]) if step is not None else 0
             x0 = None
             if law == "ADFOFTSMC":  # K = bound0, then the previous samples, SOE histories, flag: 0
                 x0 = np.concatenate([np.full(2 * N, self.bound0), np.zeros(2 * N * (n_exp + 1) + 1)])
             super().__init__(self._model(n_exp), x0, **self.model_parameters())
             if law == "ADFOFTSMC":  # the SOE numbers of the numpy fast path
-                d, self._n_exp = self._dop, n_exp
-                self._soe_w, self._soe_loc = np.asarray(d._w, float), float(d._loc)
-                self._soe_g, self._soe_q = np.asarray(d._e, float)[None, :], np.asarray(d._q0, float)[None, :]
+                weights, decays, q0, local = step
+                self._n_exp = n_exp
+                self._soe_w, self._soe_loc = np.asarray(weights, float), float(local)
+                self._soe_g, self._soe_q = np.asarray(decays, float)[None, :], np.asarray(q0, float)[None, :]
             # the outputs' feedthrough as today (all inputs): the model's, read off the a.e.
             # Jacobian, misses the dependence through sign(S) (d sign/dS = 0 a.e.)
             declared_ports(self, *ports, keep_feedthrough=False)
@@ -215,11 +217,12 @@ class FormationController(SymbolicBlock):
         else:
             p.update(alpha1=g["alpha1"], alpha2=g["alpha2"], beta=g["beta1"] / g["beta2"], gamma=g["gamma"],
                      eps=g["eps"], factor=g["factor"])
-            if self._dop is not None and self._dop.kernel is not None:
-                d = self._dop
-                for m, (w, e, q) in enumerate(zip(d._w, d._e, d._q0)):
+            step = self._dop.step_coefficients() if self._dop is not None else None
+            if step is not None:
+                weights, decays, q0, local = step
+                for m, (w, e, q) in enumerate(zip(weights, decays, q0)):
                     p.update({f"soe_w_{m + 1}": float(w), f"soe_g_{m + 1}": float(e), f"soe_q_{m + 1}": float(q)})
-                p["soe_loc"] = float(d._loc)
+                p["soe_loc"] = float(local)
         if g["boundary_layer"] > 0:
             p["phi"] = g["boundary_layer"]
         return p
