@@ -20,13 +20,13 @@ def points(monkeypatch):
 
 
 def test_the_names_are_those_the_registered_tables_give(points):
-    points("tests.fmus.test_export_registry:TABLE")
+    points("tests.fmus.export.test_export_registry:TABLE")
     assert registry.exportables() == TABLE
     assert registry.load("mine.plant").name == "unicycle"
 
 
 def test_a_table_that_cannot_be_loaded_is_left_out_with_one_warning(points):
-    points("no.such.module:TABLE", "tests.fmus.test_export_registry:TABLE")
+    points("no.such.module:TABLE", "tests.fmus.export.test_export_registry:TABLE")
     with pytest.warns(UserWarning, match=r"export targets 'no.such.module:TABLE' \(fmus.exportables\): "
                                          r"ModuleNotFoundError"):
         assert list(registry.exportables()) == ["mine.plant"]
