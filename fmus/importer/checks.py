@@ -29,6 +29,9 @@ from ctypes import c_double, c_uint
 
 import numpy as np
 
+from blocks.differences import difference_jacobians
+
+from .jacobians import asks_directional
 from .variables import _INT_RANGE, number
 
 __all__ = ["fmu_checks", "input_ranges"]
@@ -98,9 +101,10 @@ def fmu_checks(blk) -> list:
         ("hidden dependencies", _hidden if blk.inputs and not blk.feedthrough else
          "no inputs" if not blk.inputs else "the feedthrough check probes every output against every input"),
         ("derivative links", (_links_me if me else _links_cs) if links else "no derivatives declared"),
-        ("directional derivatives", _directional if me and blk.kind.providesDirectionalDerivative else
-         "co-simulation: checked in model exchange" if blk.kind.providesDirectionalDerivative else
-         "the FMU provides none"),
+        ("directional derivatives", _directional if asks_directional(blk) else
+         "the FMU provides none" if not blk.kind.providesDirectionalDerivative else
+         "co-simulation: checked in model exchange" if not me else
+         "observed variables or Float32 ports: the analyses take differences"),
         ("FMU state", (_state_me if me else _state_cs) if blk.can_roll_back else "canGetAndSetFMUstate is false"),
         ("run alone", "String or Binary inputs (simulate_block feeds numbers)" if any(
             vs[0].type in ("String", "Binary") for _, vs in blk.in_ports) else _alone),
@@ -192,15 +196,11 @@ def _links_cs(blk, problems, rng, n, t0, draw):
 
 
 def _directional(blk, problems, rng, n, t0, draw):
-    from diagrams.analysis.model import difference_jacobians
-
     names = _jacobian_names(blk)
     for _ in range(3):
         blk.start(t0)
         t, x, u = _point(blk, rng, t0, draw)
         given = blk.jacobians(t, x, u)
-        if given is None:  # observed variables or Float32 ports: not asked of the FMU
-            return
         differenced = difference_jacobians(blk, t, x, u)
         for block_name, got, want in zip(("d der/d x", "d der/d u", "d y/d x", "d y/d u"), given[:4], differenced):
             if block_name == "d y/d u" and not blk.feedthrough:

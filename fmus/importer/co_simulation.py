@@ -42,7 +42,8 @@ class CoSimulationFmu(FmuBlock, interface="cs"):
             if u is not None and self._in:
                 self.t = t
                 self._set_inputs(u)
-            self._leave_init()  # its outputs are read once initialized
+            if self._in_init:  # its outputs are read once initialized
+                self._leave_init()
         return self._get_outputs()
 
     def do_step(self, t, h, u, slopes=None):
@@ -61,7 +62,8 @@ class CoSimulationFmu(FmuBlock, interface="cs"):
                 u = tuple(ui if si is None else [a + 0.5 * h * b for a, b in zip(ui, si)]
                           for ui, si in zip(u, slopes))
             self._set_inputs(u)
-            self._leave_init()
+            if self._in_init:
+                self._leave_init()
             if slopes is not None and self.can_interpolate_inputs:
                 self._set_input_derivatives(slopes)
         ended = self._fmi.do_step(t, h)

@@ -19,7 +19,7 @@ from ctypes import c_double, c_uint
 
 import numpy as np
 
-__all__ = ["fmu_jacobians"]
+__all__ = ["fmu_jacobians", "asks_directional"]
 
 _FLOAT64 = ("Real", "Float64")
 
@@ -41,14 +41,20 @@ def _places(ports, size, skip=()) -> tuple[list, list, int, list]:
     return vrs, places, at, skipped
 
 
+def asks_directional(blk) -> bool:
+    """Whether :func:`fmu_jacobians` asks the FMU (model exchange, directional derivatives provided, no
+    observed variables or Float32 ports), or returns None."""
+    if blk.interface != "me" or not getattr(blk.kind, "providesDirectionalDerivative", False) or blk.observed_names:
+        return False
+    return not any(v.type == "Float32" for _, vs in blk.in_ports + blk.out_ports for v in vs)
+
+
 def fmu_jacobians(blk, t: float, x, u, adjoint: bool | None = None) -> tuple | None:
     """``(dfdx, dfdu, dgdx, dgdu, how)`` of the model-exchange :class:`~.block.FmuBlock` ``blk`` at
     ``(t, x, u)``, or None (see the module docstring). ``adjoint``: None chooses (see there), True or False
     asks for the adjoint or the directional derivatives."""
     kind = blk.kind
-    if blk.interface != "me" or not getattr(kind, "providesDirectionalDerivative", False) or blk.observed_names:
-        return None
-    if any(v.type == "Float32" for _, vs in blk.in_ports + blk.out_ports for v in vs):
+    if not asks_directional(blk):
         return None
     blk.derivatives(t, x, u)  # the point set, and the FMU's values computed there
     md, n = blk.md, blk.n_states

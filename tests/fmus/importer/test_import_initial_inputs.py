@@ -33,14 +33,19 @@ def test_the_initial_state_sees_the_wired_input(zoo, version, solver):
 
 
 @pytest.mark.parametrize("version", ["2.0", "3.0"])
-def test_linearize_and_trim_start_it_with_the_given_input(zoo, version):
-    """The analyses set the operating point through the FMU's own initialisation: its state starts at u."""
+def test_the_analyses_start_it_with_the_given_input(zoo, version):
+    """linearize and trim set the operating point through the FMU's own initialisation: its state starts at
+    the u given (the start value is 0), and it linearizes there."""
     from diagrams import linearize
+    from diagrams.analysis.model import PointModel
 
     d = Diagram()
     d.add("f", FmuBlock(zoo[("InitFromInput", version)], interface="me"))
     d.expose_input("u", "f.u")
     d.expose_output("y", "f.y")
+    model = PointModel(d)
+    with model.running(0.0, model.input_vector({"u": [U]})):
+        assert list(model.state_vector(None)) == [U]
     sys = linearize(d, u={"u": [U]})
     np.testing.assert_allclose(sys.A, [[-1.0]], atol=1e-6)
     np.testing.assert_allclose(sys.C, [[1.0]], atol=1e-6)
