@@ -14,10 +14,19 @@ x, y = sp.Symbol("x", real=True), sp.Symbol("y", positive=True)
 
 _leaves = st.sampled_from([x, y, sp.Symbol("z"), sp.Integer(-3), sp.Rational(2, 7), sp.Float(0.1), sp.Float("1e-300"),
                            sp.pi, sp.E, sp.Dummy("d")])
+def _max(a, b):
+    """``Max(a, b)``, or of their absolute values where sympy refuses to compare them (a complex power such as
+    ``(-3)**(2/7)``: sympy raises while the strategy draws, which failed the test's draw, not the reader)."""
+    try:
+        return sp.Max(a, b)
+    except (ValueError, TypeError):
+        return sp.Max(sp.Abs(a), sp.Abs(b))
+
+
 _trees = st.recursive(_leaves, lambda kids: st.one_of(
     st.tuples(kids, kids).map(lambda p: p[0] + p[1]), st.tuples(kids, kids).map(lambda p: p[0] * p[1]),
     st.tuples(kids, kids).map(lambda p: p[0] ** p[1]), kids.map(sp.sin), kids.map(sp.exp), kids.map(sp.Abs),
-    kids.map(sp.sign), st.tuples(kids, kids).map(lambda p: sp.Max(p[0], p[1])),
+    kids.map(sp.sign), st.tuples(kids, kids).map(lambda p: _max(*p)),
     st.tuples(kids, kids).map(lambda p: sp.atan2(p[0], p[1])),
     st.tuples(kids, kids).map(lambda p: sp.Piecewise((p[0], x > 0), (p[1], True)))), max_leaves=10)
 
@@ -93,3 +102,9 @@ def test_a_text_too_long_is_refused():
     from blocks.untrusted import srepr
     with pytest.raises(SreprError, match="characters, more than"):
         read_srepr(" " * (srepr.MAX_LENGTH + 1))
+
+
+def test_the_strategy_draws_a_max_of_a_complex_power():
+    """The draw that failed the property once (sympy refused ``Max((-3)**(2/7), ...)`` while drawing)."""
+    m = _max(sp.Integer(-3) ** sp.Rational(2, 7), x)
+    assert read_srepr(sp.srepr(m)) == m
